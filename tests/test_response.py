@@ -12,6 +12,7 @@ from railride.model import build_model
 from railride.response import (
     averaging_frequencies,
     band_integrals,
+    band_integrals_by_coherence,
     find_anti_peaks,
     output_psd,
     output_psd_double_sum,
@@ -65,16 +66,71 @@ def test_correlated_rails_do_not_excite_roll_or_torsion(flexible):
 
 
 def test_band_integrals_equal_quadrature_of_output_psd(flexible, outputs):
+    # Oracle: the quadrature of output_psd (itself equal to Eq. 21's double sum) speed by speed.
+    # A tiny block budget forces one speed per block: blocking must not change anything.
     pr = PoleResidue.from_model(flexible)
     g = peak_grid(0.1, 80.0, pr.poles)
     wt = wheel_transfer(flexible, g.f_hz, outputs)
     speeds = np.array([25.0, 60.0, 83.0, 110.0])
     band = ((g.f_hz >= 4) & (g.f_hz <= 20)).astype(float)
     for coherence in ("correlated", "uncorrelated", "partial"):
-        fast = band_integrals(wt, g, SPEC, speeds, coherence, weight=band, chunk=3)
+        fast = band_integrals(wt, g, SPEC, speeds, coherence, weight=band, max_block_mib=1e-3)
         for i, v in enumerate(speeds):
             ref = g.integrate(output_psd(wt, SPEC, v, coherence) * band[:, None], axis=0)
             np.testing.assert_allclose(fast[i], ref, rtol=1e-10)
+
+
+def test_all_coherences_at_once_equal_one_at_a_time(flexible, outputs):
+    # Oracle: the linear map COMPONENT_MIX must reproduce rail_components for each model.
+    g = peak_grid(0.1, 100.0, PoleResidue.from_model(flexible).poles)
+    wt = wheel_transfer(flexible, g.f_hz, outputs)
+    speeds = np.linspace(25.0, 110.0, 37)
+    both = band_integrals_by_coherence(wt, g, SPEC, speeds)
+    assert tuple(both) == trk.COHERENCE_MODELS
+    for coherence in trk.COHERENCE_MODELS:
+        one = band_integrals_by_coherence(wt, g, SPEC, speeds, [coherence])[coherence]
+        np.testing.assert_allclose(both[coherence], one, rtol=1e-13)
+        i = 11
+        ref = g.integrate(output_psd(wt, SPEC, speeds[i], coherence), axis=0)
+        np.testing.assert_allclose(both[coherence][i], ref, rtol=1e-10)
+
+
+def test_incommensurate_wheelset_spacing_uses_direct_phases(vehicle):
+    # Distances 2.5, 15.00623, 17.50623, 20.00623 m share no base up to 1/8: the phases are then exact
+    # exponentials per distance; the result still equals the quadrature of output_psd.
+    from railride.response import _integer_multiples
+
+    odd = vehicle.with_(Lf=vehicle.Lf + 0.00623)
+    m = build_model(odd, 0, 0)
+    dist = np.unique(np.round(np.subtract.outer(odd.wheelset_x, odd.wheelset_x)[np.triu_indices(4, 1)], 9))
+    assert _integer_multiples(dist) is None
+    assert _integer_multiples(np.array([2.5, 15.0, 17.5, 20.0])) == (2.5, pytest.approx([1, 6, 7, 8]))
+    g = peak_grid(0.1, 60.0, PoleResidue.from_model(m).poles)
+    wt = wheel_transfer(m, g.f_hz, {"c": m.body_vector(5.0, 1.0)})
+    speeds = np.array([30.0, 83.0])
+    got = band_integrals_by_coherence(wt, g, SPEC, speeds)
+    for coherence, ms in got.items():
+        for i, v in enumerate(speeds):
+            np.testing.assert_allclose(ms[i], g.integrate(output_psd(wt, SPEC, v, coherence), axis=0), rtol=1e-10)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"coherences": ["partial", "imperfect"]}, "coherence = 'imperfect'"),
+        ({"coherences": []}, "coherences = \\[\\]"),
+        ({"speeds_m_s": [50.0, -1.0]}, "speeds_m_s = -1.0"),
+        ({"speeds_m_s": []}, "speeds_m_s"),
+        ({"weight": np.ones(3)}, "weight: expected"),
+        ({"max_block_mib": 0.0}, "max_block_mib = 0.0"),
+    ],
+)
+def test_band_integrals_bad_input(flexible, outputs, kwargs, match):
+    g = peak_grid(1.0, 20.0)
+    wt = wheel_transfer(flexible, g.f_hz, outputs)
+    args = {"speeds_m_s": [50.0], **kwargs}
+    with pytest.raises(ValueError, match=match):
+        band_integrals_by_coherence(wt, g, SPEC, **args)
 
 
 def test_averaging_frequencies_quoted_in_section_4_1(vehicle):

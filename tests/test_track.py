@@ -261,6 +261,11 @@ def test_coherence_models_and_rail_components(spec):
         c, d = tr.rail_components(spec, n, model)
         lhs = (abs(gr) ** 2 + abs(gl) ** 2) * s_rr + 2 * np.real(gr * np.conj(gl)) * s_rl
         np.testing.assert_allclose(lhs, abs(gr + gl) ** 2 * c + abs(gr - gl) ** 2 * d, rtol=1e-12)
+        # the linear map used by the speed sweeps gives the same components
+        (a, b), (e, g) = tr.COMPONENT_MIX[model]
+        np.testing.assert_allclose(a * sv + b * sc, c, rtol=1e-13)
+        np.testing.assert_allclose(e * sv + g * sc, d, rtol=1e-13, atol=0.0)
+    assert set(tr.COMPONENT_MIX) == set(tr.COHERENCE_MODELS)
 
 
 # ------------------------------------------------------------------------------------------
@@ -279,6 +284,24 @@ def test_temporal_conversion_preserves_variance(v):
     np.testing.assert_allclose(tr.to_temporal(s.rail, f, v), s.rail(f / v) / v, rtol=1e-15)
     np.testing.assert_allclose(tr.temporal_psd(s.rail(f / v), v), s.rail(f / v) / v, rtol=1e-15)
     np.testing.assert_allclose(tr.spatial_frequency(f, v), f / v, rtol=1e-15)
+
+
+def test_many_speed_conversions_equal_the_single_speed_ones():
+    # Oracle: spatial_frequency / temporal_psd applied speed by speed (exact: same operations).
+    f = np.array([0.5, 2.0, 30.0])
+    speeds = np.array([25.0, 83.0, 110.0])
+    n = tr.spatial_frequencies(f, speeds)
+    s = tr.fra_class(6).vertical(n)
+    st = tr.temporal_psds(s, speeds)
+    for i, v in enumerate(speeds):
+        np.testing.assert_array_equal(n[i], tr.spatial_frequency(f, v))
+        np.testing.assert_array_equal(st[i], tr.temporal_psd(s[i], v))
+    with pytest.raises(ValueError, match="speeds_m_s = 0.0"):
+        tr.spatial_frequencies(f, [10.0, 0.0])
+    with pytest.raises(ValueError, match="speeds_m_s has shape"):
+        tr.spatial_frequencies(f, np.ones((2, 2)))
+    with pytest.raises(ValueError, match="expected \\(2, ...\\)"):
+        tr.temporal_psds(s, [10.0, 20.0])
 
 
 # ------------------------------------------------------------------------------------------

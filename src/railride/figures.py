@@ -41,7 +41,7 @@ from .grid import FrequencyGrid, peak_grid
 from .model import BODY_PARTS, Model, build_model
 from .parameters import FloorPoint, Vehicle
 from .response import averaging_frequencies, output_psd, wheel_transfer
-from .ride import DEFINITIONS, ride_sweep
+from .ride import DEFINITIONS, ride_grid, ride_sweep
 
 __all__ = [
     "COHERENCES",
@@ -359,20 +359,18 @@ def ride_sweeps(
 ) -> pd.DataFrame:
     """Ride index against speed at every point, for each model variant and coherence model.
 
-    One frequency grid and response per variant and coherence; all speeds at once
-    (:func:`railride.ride.ride_sweep`). Columns: ``model, coherence, point, v_m_s, v_kmh,
+    One frequency grid and response per variant (:func:`railride.ride.ride_grid`, resolving
+    the slowest speed); all speeds and coherence models at once (:func:`railride.ride.ride_sweep`). Columns: ``model, coherence, point, v_m_s, v_kmh,
     index, definition, unit``.
     """
     speeds = np.asarray(speeds_m_s, dtype=float)
     frames = []
     for variant in variants:
         model, parts = build_variant(setup.vehicle, variant)
-        grid = frequency_grid([model], *f_band_hz, **dict(setup.grid_options))
-        for coh in coherences:
-            sweep = ride_sweep(model, grid, setup.points, setup.spectrum, speeds, coh, definition, parts=parts)
-            sweep.insert(0, "coherence", coh)
-            sweep.insert(0, "model", variant)
-            frames.append(sweep)
+        grid = ride_grid(model, *f_band_hz, v_min_m_s=float(speeds.min()), **dict(setup.grid_options))
+        sweep = ride_sweep(model, grid, setup.points, setup.spectrum, speeds, coherences, definition, parts=parts)
+        sweep.insert(0, "model", variant)
+        frames.append(sweep)
     return pd.concat(frames, ignore_index=True)
 
 

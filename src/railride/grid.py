@@ -24,11 +24,27 @@ __all__ = ["FrequencyGrid", "peak_grid", "uniform_grid"]
 
 @dataclass(frozen=True)
 class FrequencyGrid:
-    """Frequencies (Hz, increasing) and quadrature weights (Hz) over ``[f_min, f_max]``."""
+    """Frequencies (Hz, increasing) and quadrature weights (Hz) over ``[f_min, f_max]``.
+
+    Attributes
+    ----------
+    f_hz : ndarray (Nf,)
+        Nodes, Hz.
+    weights : ndarray (Nf,)
+        Quadrature weights, Hz.
+    band_hz : (float, float) or None
+        Integration band, Hz (the outer panel edges, not the nodes).
+    panel_hz : float or None
+        Widest panel (Gauss grids) or step (uniform grids), Hz: the quadrature resolves
+        oscillations ``exp(j 2 pi f T)`` only while ``panel_hz * T`` stays well below one period
+        (checked by :func:`railride.response.band_integrals_by_coherence` for the wheelset
+        delays T = dx / v). ``None``: unknown, not checked.
+    """
 
     f_hz: np.ndarray
     weights: np.ndarray
     band_hz: tuple[float, float] | None = None
+    panel_hz: float | None = None
 
     def covers(self, f_lo: float, f_hi: float) -> bool:
         """Whether the grid's band (its panel edges, not its nodes) contains [f_lo, f_hi] Hz."""
@@ -57,7 +73,7 @@ def uniform_grid(f_min: float, f_max: float, n_points: int) -> FrequencyGrid:
     f = np.linspace(f_min, f_max, n_points)
     w = np.full(n_points, (f_max - f_min) / (n_points - 1))
     w[[0, -1]] *= 0.5
-    return FrequencyGrid(f, w, (float(f_min), float(f_max)))
+    return FrequencyGrid(f, w, (float(f_min), float(f_max)), float(f[1] - f[0]))
 
 
 def peak_grid(
@@ -85,7 +101,8 @@ def peak_grid(
         ``j = -2 .. refine``).
     max_panel_hz : float
         Largest panel width, Hz. 0.5 Hz keeps >= 2.5 panels per period of the wheelbase-delay
-        oscillations ``exp(-j 2 pi f dx / v)`` down to v/dx = 1.25 Hz (25 m/s over 20 m).
+        oscillations ``exp(-j 2 pi f dx / v)`` down to v/dx = 1.25 Hz (25 m/s over 20 m);
+        :func:`railride.ride.ride_grid` derives it from the slowest speed of a sweep.
     relative_panel : float
         Largest panel width relative to its frequency (log-like spacing at low frequency).
     order : int
@@ -133,4 +150,4 @@ def peak_grid(
     mid = 0.5 * (e[1:] + e[:-1])
     nodes = (mid[:, None] + half[:, None] * x[None, :]).ravel()
     weights = (half[:, None] * w[None, :]).ravel()
-    return FrequencyGrid(nodes, weights, (float(f_min), float(f_max)))
+    return FrequencyGrid(nodes, weights, (float(f_min), float(f_max)), float(np.max(np.diff(e))))

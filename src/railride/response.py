@@ -18,7 +18,7 @@ fraction of the cost. Expanding the squares,
 
 whose products ``G_w conj(G_u)`` do not depend on speed: a sweep over speeds only evaluates
 cosines and sines of ``2 pi f dx / v`` for the distinct wheelset distances dx and contracts them
-with precomputed arrays (:func:`band_integrals`).
+with precomputed arrays (:func:`band_integrals_by_coherence`, all coherence models at once).
 """
 
 from __future__ import annotations
@@ -33,9 +33,11 @@ from .grid import FrequencyGrid
 from .model import Model
 
 __all__ = [
+    "MAX_PANEL_PERIODS",
     "WheelTransfer",
     "averaging_frequencies",
     "band_integrals",
+    "band_integrals_by_coherence",
     "find_anti_peaks",
     "output_psd",
     "output_psd_double_sum",
@@ -43,6 +45,12 @@ __all__ = [
 ]
 
 _QUANTITY_DERIVATIVE = {"displacement": 0, "velocity": 1, "acceleration": 2}
+
+#: Widest quadrature panel allowed, in periods of the fastest wheelset-delay oscillation
+#: ``exp(j 2 pi f dx_max / v)`` (period ``v / dx_max`` Hz). At half a period an order-8 Gauss
+#: panel integrates the oscillation to ~1e-10 (benchmarks/README.md: the ride indices agree
+#: with a 2^20-point reference to ~1e-11 at 25 m/s on 0.5 Hz panels, 0.4 period).
+MAX_PANEL_PERIODS = 0.5
 
 
 @dataclass(frozen=True, eq=False)
@@ -155,23 +163,98 @@ def output_psd_double_sum(h_inputs: np.ndarray, s_inputs: np.ndarray) -> np.ndar
     return np.einsum("for,frs,fos->fo", h_inputs, s_inputs, np.conj(h_inputs)).real
 
 
-def _pair_products(g: np.ndarray):
-    """Speed-independent products for |sum_w g_w e^{-j w tau_w}|^2, grouped by distance."""
+def _grouped_pair_products(g: np.ndarray, x_m: np.ndarray):
+    """Speed-independent parts of ``|sum_w g_w e^{-j w tau_w}|^2``.
+
+    Returns ``diag = sum_w |g_w|^2`` (Nf, n_out) and ``{dx: sum of g_u conj(g_w)}`` over the
+    wheelset pairs u < w grouped by their distance ``dx = x_u - x_w`` (m, rounded to 1e-9 m):
+    the pair's phase depends on the distance only.
+    """
     nw = g.shape[-1]
-    diag = np.sum(np.abs(g) ** 2, axis=-1)
-    return diag, [(u, w, g[..., u] * np.conj(g[..., w])) for u in range(nw) for w in range(u + 1, nw)]
+    diag = np.sum(g.real**2 + g.imag**2, axis=-1)
+    groups: dict[float, np.ndarray] = {}
+    for u in range(nw):
+        for w in range(u + 1, nw):
+            key = round(float(x_m[u] - x_m[w]), 9)
+            prod = g[..., u] * np.conj(g[..., w])
+            groups[key] = groups[key] + prod if key in groups else prod
+    return diag, groups
 
 
-def band_integrals(
+def _integer_multiples(dist: np.ndarray, rtol: float = 1e-9, max_multiple: int = 64):
+    """``(base, k)`` with ``dist = k * base`` (k nonzero integers) if such a base exists among
+    ``min|dist| / m`` for m = 1..8, else ``None``. The phases ``e^{j w dx / v}`` are then
+    powers of the single ``e^{j w base / v}`` (products instead of sines and cosines)."""
+    d = np.abs(dist)
+    if d.size == 0 or np.any(d == 0):
+        return None
+    for m in range(1, 9):
+        base = d.min() / m
+        k = d / base
+        if np.all(np.abs(k - np.round(k)) <= rtol * k) and np.round(k).max() <= max_multiple:
+            return base, (np.round(k) * np.sign(dist)).astype(int)
+    return None
+
+
+def _phases(w: np.ndarray, v: np.ndarray, dist: np.ndarray, plan) -> np.ndarray:
+    """``e^{+j w dx / v}`` for every distance, complex (nv, n_dist, Nf).
+
+    Without a ``plan`` each distance costs one cosine and one sine per (speed, frequency);
+    with ``plan = (base, k)`` (:func:`_integer_multiples`) only ``e^{j w base / v}`` is
+    evaluated and the others are its successive powers (relative error <= |k| eps).
+    """
+    out = np.empty((v.size, dist.size, w.size), dtype=complex)
+
+    def exp_into(target: np.ndarray, dx: float) -> None:
+        theta = w[None, :] * (dx / v[:, None])
+        np.cos(theta, out=target.real)
+        np.sin(theta, out=target.imag)
+
+    if plan is None:
+        for i, dx in enumerate(dist):
+            exp_into(out[:, i], dx)
+        return out
+    base, ks = plan
+    e1 = np.empty((v.size, w.size), dtype=complex)
+    exp_into(e1, base)
+    power, spare = e1.copy(), np.empty_like(e1)
+    for k in range(1, int(np.max(np.abs(ks))) + 1):
+        if k > 1:
+            np.multiply(power, e1, out=spare)
+            power, spare = spare, power
+        for i in np.flatnonzero(ks == k):
+            out[:, i] = power
+        for i in np.flatnonzero(ks == -k):  # a distance of the other sign: the conjugate phase
+            np.conjugate(power, out=out[:, i])
+    return out
+
+
+def _check_coherences(coherences) -> tuple[str, ...]:
+    names = (coherences,) if isinstance(coherences, str) else tuple(coherences)
+    if not names:
+        raise ValueError(f"coherences = {coherences!r}: expected at least one of {trk.COHERENCE_MODELS}")
+    for name in names:
+        if name not in trk.COMPONENT_MIX:
+            raise ValueError(f"coherence = {name!r}: expected one of {trk.COHERENCE_MODELS}")
+    return tuple(dict.fromkeys(names))
+
+
+def band_integrals_by_coherence(
     wt: WheelTransfer,
     grid: FrequencyGrid,
     spectrum: trk.TrackSpectrum,
     speeds_m_s,
-    coherence: str = "partial",
+    coherences=trk.COHERENCE_MODELS,
     weight: np.ndarray | None = None,
-    chunk: int = 64,
-) -> np.ndarray:
-    """Integrals ``int |W(f)|^2 S_y(f; v) df`` for many speeds at once, shape (Nv, n_out).
+    max_block_mib: float = 4.0,
+) -> dict[str, np.ndarray]:
+    """Integrals ``int |W(f)|^2 S_y(f; v) df`` for many speeds and coherence models at once.
+
+    The frequency response ``wt`` does not depend on speed; per speed only the phases
+    ``e^{j w dx / v}`` of the distinct wheelset distances dx and the two track spectra change.
+    Both are computed once per speed and shared by the common and difference parts and by
+    every coherence model (:data:`railride.track.COMPONENT_MIX`); the contraction over frequency
+    is one matrix product per block of speeds.
 
     Parameters
     ----------
@@ -181,51 +264,111 @@ def band_integrals(
         Frequencies and quadrature weights (Hz).
     spectrum : TrackSpectrum
     speeds_m_s : array_like (Nv,)
-        Speeds, m/s.
-    coherence : {"correlated", "uncorrelated", "partial"}
+        Speeds, m/s (> 0).
+    coherences : str or sequence of str
+        Rail coherence models ("correlated", "uncorrelated", "partial").
     weight : ndarray (Nf,), optional
-        Squared magnitude of a frequency weighting (and/or a band indicator) on the grid.
-    chunk : int
-        Speeds per block (bounds memory to ~ chunk * Nf * 8 floats per distance).
+        Squared magnitude of a frequency weighting (and/or a band indicator) on the grid,
+        dimensionless, >= 0.
+    max_block_mib : float
+        Working memory per block of speeds, MiB (> 0): speeds are processed in blocks so that
+        memory stays bounded for any number of speeds (at least one speed per block). A few
+        MiB keep a block in cache; larger blocks are slower, not faster.
 
     Returns
     -------
-    ndarray (Nv, n_out)
-        Mean-square values in (output unit)^2; ``sqrt`` gives r.m.s. values.
+    dict of str to ndarray (Nv, n_out)
+        Mean-square values per coherence model in (output unit)^2; ``sqrt`` gives r.m.s.
+
+    Raises
+    ------
+    ValueError
+        For bad inputs, and when the grid's widest panel (``grid.panel_hz``) exceeds
+        :data:`MAX_PANEL_PERIODS` periods of the delay oscillation at the slowest speed (the
+        quadrature would be wrong): build the grid with ``ride_grid(..., v_min_m_s=...)``.
     """
     if not np.array_equal(wt.f_hz, grid.f_hz):
         raise ValueError("grid: the WheelTransfer must be evaluated on grid.f_hz")
-    speeds = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
-    q = grid.weights * (1.0 if weight is None else np.asarray(weight, dtype=float))
+    names = _check_coherences(coherences)
+    speeds = trk._positive_speeds(np.atleast_1d(speeds_m_s))
+    if not (np.isfinite(max_block_mib) and max_block_mib > 0):
+        raise ValueError(f"max_block_mib = {max_block_mib!r}: expected 0 < max_block_mib < inf (MiB)")
+    nf, n_out = wt.common.shape[:2]
+    q = np.asarray(grid.weights, dtype=float)
+    if weight is not None:
+        wgt = np.asarray(weight, dtype=float)
+        if wgt.shape != (nf,) or not np.all(np.isfinite(wgt)) or np.any(wgt < 0):
+            raise ValueError(f"weight: expected {nf} finite values >= 0 (shape {wgt.shape} given)")
+        q = q * wgt
+    x = np.asarray(wt.wheel_x_m, dtype=float)
+    span = float(x.max() - x.min())
+    if grid.panel_hz is not None and span > 0:
+        v_ok = grid.panel_hz * span / MAX_PANEL_PERIODS
+        v_min = float(speeds.min())
+        if v_min < v_ok * (1 - 1e-9):
+            raise ValueError(
+                f"speeds_m_s = {v_min!r}: below {v_ok:.4g} m/s, the slowest speed this grid resolves "
+                f"(widest panel {grid.panel_hz:.4g} Hz against the {span:g} m wheelset span: at most "
+                f"{MAX_PANEL_PERIODS} period of exp(j 2 pi f dx / v) per panel); build the grid with "
+                f"railride.ride.ride_grid(..., v_min_m_s={v_min!r})"
+            )
+    diags, groups = zip(*(_grouped_pair_products(g, x) for g in (wt.common, wt.diff)))
+    dist = np.array(sorted(set(groups[0]) | set(groups[1])))
+    # right-hand sides with q folded in, columns (part, output):
+    #   diagonal terms, rows f;
+    #   pair terms, rows (distance k, f, re/im) matching the interleaved float view of the
+    #   complex phases: Re(P e^{j theta}) = Re P cos theta - Im P sin theta.
+    rhs_diag = np.stack([q[:, None] * diags[p] for p in range(2)], axis=1).reshape(nf, 2 * n_out)
+    rhs_pair = np.zeros((dist.size, nf, 2, 2, n_out))
+    for p in range(2):
+        for k, dx in enumerate(dist):
+            prod = groups[p].get(dx)
+            if prod is not None:
+                rhs_pair[k, :, 0, p] = 2.0 * q[:, None] * prod.real
+                rhs_pair[k, :, 1, p] = -2.0 * q[:, None] * prod.imag
+    rhs_pair = rhs_pair.reshape(dist.size * nf * 2, 2 * n_out)
+    plan = _integer_multiples(dist)
     w = omega(wt.f_hz)
-    x = wt.wheel_x_m
-    out = np.empty((speeds.size, len(wt.names)))
-    parts = []
-    for g in (wt.common, wt.diff):
-        diag, pairs = _pair_products(g)
-        # group wheelset pairs by their distance (x_u - x_w): the phase depends on it only
-        groups: dict[float, np.ndarray] = {}
-        for u, v_, prod in pairs:
-            key = round(float(x[u] - x[v_]), 9)
-            groups[key] = groups.get(key, 0) + prod
-        dist = np.array(list(groups))
-        prods = np.stack([groups[k] for k in groups]) if groups else np.zeros((0,) + diag.shape)
-        # weighted by q once: contraction over f becomes a matrix product per speed block
-        parts.append((q[:, None] * diag, dist, q[None, :, None] * prods.real, q[None, :, None] * prods.imag))
+    # working floats per speed: phases 2 D Nf, spectra-times-phases 2 x 2 D Nf, spectra 2 Nf
+    per_speed = (6 * dist.size + 4) * nf * 8
+    chunk = max(1, int(max_block_mib * 2**20 // per_speed))
+    out = {name: np.empty((speeds.size, n_out)) for name in names}
     for start in range(0, speeds.size, chunk):
         v = speeds[start : start + chunk]
-        acc = np.zeros((v.size, len(wt.names)))
-        for (qdiag, dist, pre, pim), which in zip(parts, (0, 1)):
-            n = trk.spatial_frequency(wt.f_hz[None, :], 1.0) / v[:, None]  # (nv, Nf) cycle/m
-            s_common, s_diff = trk.rail_components(spectrum, n, coherence)
-            s_t = (s_common if which == 0 else s_diff) / v[:, None]
-            acc += s_t @ qdiag
-            for k, dx in enumerate(dist):
-                theta = w[None, :] * dx / v[:, None]  # phase of e^{-j w (tau_u - tau_w)}: tau_u - tau_w = -(x_u - x_w)/v
-                # Re(P e^{+j theta}) = Re P cos theta - Im P sin theta
-                acc += 2.0 * ((s_t * np.cos(theta)) @ pre[k] - (s_t * np.sin(theta)) @ pim[k])
-        out[start : start + chunk] = acc
+        n = trk.spatial_frequencies(wt.f_hz, v)  # (nv, Nf) cycle/m
+        s = np.stack([trk.temporal_psds(spectrum.vertical(n), v), trk.temporal_psds(spectrum.cross_level(n), v)],
+                     axis=1)  # (nv, 2, Nf) m^2/Hz: Sv, Sc
+        t = s.reshape(v.size * 2, nf) @ rhs_diag
+        if dist.size:
+            ph = _phases(w, v, dist, plan).view(float).reshape(v.size, 1, dist.size, 2 * nf)
+            # (nv, spectrum, distance, (Nf, re/im)): the spectra repeated to the interleaved layout
+            left = np.repeat(s, 2, axis=-1)[:, :, None, :] * ph
+            t += left.reshape(v.size * 2, dist.size * nf * 2) @ rhs_pair
+        t = t.reshape(v.size, 2, 2, n_out)  # [speed, spectrum (Sv, Sc), part (common, diff), output]
+        for name in names:
+            (a, b), (c, d) = trk.COMPONENT_MIX[name]
+            out[name][start : start + chunk] = a * t[:, 0, 0] + b * t[:, 1, 0] + c * t[:, 0, 1] + d * t[:, 1, 1]
     return out
+
+
+def band_integrals(
+    wt: WheelTransfer,
+    grid: FrequencyGrid,
+    spectrum: trk.TrackSpectrum,
+    speeds_m_s,
+    coherence: str = "partial",
+    weight: np.ndarray | None = None,
+    max_block_mib: float = 4.0,
+) -> np.ndarray:
+    """Integrals ``int |W(f)|^2 S_y(f; v) df`` for many speeds at once, shape (Nv, n_out).
+
+    One coherence model of :func:`band_integrals_by_coherence` (same parameters, ``coherence``
+    one of "correlated", "uncorrelated", "partial"). Returns mean-square values in
+    (output unit)^2.
+    """
+    if not isinstance(coherence, str):
+        raise ValueError(f"coherence = {coherence!r}: expected one name (band_integrals_by_coherence takes several)")
+    return band_integrals_by_coherence(wt, grid, spectrum, speeds_m_s, coherence, weight, max_block_mib)[coherence]
 
 
 # ---------------------------------------------------------------------------- geometric filtering

@@ -27,10 +27,17 @@ from . import comfort
 from .frf import PoleResidue
 from .grid import FrequencyGrid, peak_grid
 from .model import Model
-from .response import band_integrals, wheel_transfer
+from .response import MAX_PANEL_PERIODS, band_integrals_by_coherence, wheel_transfer
 from .track import TrackSpectrum
 
-__all__ = ["DEFINITIONS", "PAPER_DEFINITION", "RideIndex", "ride_grid", "ride_index_weight", "ride_sweep"]
+__all__ = [
+    "DEFINITIONS",
+    "PAPER_DEFINITION",
+    "RideIndex",
+    "ride_grid",
+    "ride_index_weight",
+    "ride_sweep",
+]
 
 
 @dataclass(frozen=True)
@@ -93,10 +100,38 @@ def ride_index_weight(name: str, f_hz) -> np.ndarray:
     return w
 
 
-def ride_grid(model: Model, f_min: float = 0.1, f_max: float = 100.0, **kw) -> FrequencyGrid:
-    """Peak-resolving grid for ride indices: refined at the model's poles, with every
-    definition's band limits as panel edges (converged to ~1e-11, benchmarks/README.md)."""
+def ride_grid(
+    model: Model,
+    f_min: float = 0.1,
+    f_max: float = 100.0,
+    v_min_m_s: float | None = None,
+    **kw,
+) -> FrequencyGrid:
+    """Peak-resolving grid for ride indices.
+
+    Refined at the model's poles, with every definition's band limits as panel edges, and
+    panels narrow enough for the wheelset-delay oscillations at the slowest speed.
+
+    Parameters
+    ----------
+    model : Model
+    f_min, f_max : float
+        Band, Hz (must cover the ride-index definitions' bands: 0.1-100 Hz does).
+    v_min_m_s : float, optional
+        Slowest speed the grid will serve, m/s (> 0). The widest panel is then at most
+        ``MAX_PANEL_PERIODS * v_min / dx_max`` Hz (:data:`railride.response.MAX_PANEL_PERIODS`,
+        dx_max the largest wheelset distance); without it, ``max_panel_hz`` (default 0.5 Hz,
+        enough down to 20 m/s for the 20 m of the series-100 car) decides.
+    **kw
+        Options of :func:`railride.grid.peak_grid` (``order``, ``max_panel_hz``, ...).
+    """
     edges = sorted({b for d in DEFINITIONS.values() for b in d.band_hz})
+    if v_min_m_s is not None:
+        if not (np.isfinite(v_min_m_s) and v_min_m_s > 0):
+            raise ValueError(f"v_min_m_s = {v_min_m_s!r}: expected 0 < v_min_m_s < inf (m/s)")
+        x = np.asarray(model.vehicle.wheelset_x, dtype=float)
+        limit = MAX_PANEL_PERIODS * v_min_m_s / float(x.max() - x.min())
+        kw["max_panel_hz"] = min(kw.get("max_panel_hz", 0.5), limit)
     return peak_grid(f_min, f_max, PoleResidue.from_model(model).poles, breakpoints=edges, **kw)
 
 
@@ -106,7 +141,7 @@ def ride_sweep(
     points: dict,
     spectrum: TrackSpectrum,
     speeds_m_s,
-    coherence: str = "partial",
+    coherence="partial",
     definition: str = PAPER_DEFINITION,
     parts=None,
 ) -> pd.DataFrame:
@@ -116,12 +151,15 @@ def ride_sweep(
     ----------
     model : Model
     grid : FrequencyGrid
-        Must cover the definition's band; use :func:`railride.grid.peak_grid` with the model's poles.
+        Must cover the definition's band and resolve the slowest speed: use
+        ``ride_grid(model, v_min_m_s=min(speeds_m_s))``.
     points : dict of str to FloorPoint
     spectrum : TrackSpectrum
     speeds_m_s : array_like
-        Speeds, m/s.
-    coherence : {"correlated", "uncorrelated", "partial"}
+        Speeds, m/s (> 0).
+    coherence : str or sequence of str
+        Rail coherence model(s), "correlated", "uncorrelated", "partial"; several are computed
+        together at little more than the cost of one.
     definition : str
         Key of :data:`DEFINITIONS`.
     parts : iterable of str, optional
@@ -130,7 +168,7 @@ def ride_sweep(
     Returns
     -------
     DataFrame
-        Tidy: ``point, v_m_s, v_kmh, index, definition, unit``.
+        Tidy: ``coherence, point, v_m_s, v_kmh, index, definition, unit``.
     """
     d = _definition(definition)
     if not grid.covers(*d.band_hz):
@@ -141,12 +179,17 @@ def ride_sweep(
     outputs = {name: model.body_vector(p.x_m, p.y_m, **kw) for name, p in points.items()}
     wt = wheel_transfer(model, grid.f_hz, outputs)
     speeds = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
-    ms = band_integrals(wt, grid, spectrum, speeds, coherence, weight=ride_index_weight(definition, grid.f_hz))
-    index = d.from_mean_square(ms)
-    frame = pd.DataFrame(index, columns=list(outputs))
-    frame.insert(0, "v_m_s", speeds)
-    long = frame.melt(id_vars="v_m_s", var_name="point", value_name="index")
+    ms = band_integrals_by_coherence(wt, grid, spectrum, speeds, coherence,
+                                     weight=ride_index_weight(definition, grid.f_hz))
+    frames = []
+    for coh, values in ms.items():
+        frame = pd.DataFrame(d.from_mean_square(values), columns=list(outputs))
+        frame.insert(0, "v_m_s", speeds)
+        long = frame.melt(id_vars="v_m_s", var_name="point", value_name="index")
+        long.insert(0, "coherence", coh)
+        frames.append(long)
+    long = pd.concat(frames, ignore_index=True)
     long["v_kmh"] = long["v_m_s"] * 3.6
     long["definition"] = definition
     long["unit"] = d.unit
-    return long[["point", "v_m_s", "v_kmh", "index", "definition", "unit"]]
+    return long[["coherence", "point", "v_m_s", "v_kmh", "index", "definition", "unit"]]

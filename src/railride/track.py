@@ -45,6 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "COHERENCE_MODELS",
+    "COMPONENT_MIX",
     "CSV_COLUMNS",
     "FRA_BREAKS_CYC_PER_M",
     "FRA_US_AMPLITUDES_IN2_CYC_PER_FT",
@@ -66,9 +67,11 @@ __all__ = [
     "rail_components",
     "rail_psds",
     "six_parameter",
+    "spatial_frequencies",
     "spatial_frequency",
     "synthesise_profile",
     "temporal_psd",
+    "temporal_psds",
     "to_temporal",
 ]
 
@@ -76,6 +79,16 @@ FloatArray = NDArray[np.float64]
 
 #: Coherence models of Section 4.2 of the paper.
 COHERENCE_MODELS: tuple[str, ...] = ("correlated", "uncorrelated", "partial")
+
+#: :func:`rail_components` as a linear map of the two base spectra:
+#: ``S_common = a Sv + b Sc`` and ``S_diff = c Sv + d Sc`` with ``((a, b), (c, d))`` below
+#: (from S_rr = Sv + Sc and S_rl = Sv + Sc, 0, Sv - Sc; see :func:`rail_psds`). Sweeps over
+#: speed use it to evaluate Sv and Sc once for all coherence models.
+COMPONENT_MIX: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {
+    "correlated": ((1.0, 1.0), (0.0, 0.0)),
+    "uncorrelated": ((0.5, 0.5), (0.5, 0.5)),
+    "partial": ((1.0, 0.0), (0.0, 1.0)),
+}
 
 #: Column names required by :func:`from_csv`.
 CSV_COLUMNS: tuple[str, str, str] = (
@@ -577,10 +590,18 @@ def band_variance(
 # --------------------------------------------------------------------------------------------
 # spatial -> temporal
 # --------------------------------------------------------------------------------------------
+def _positive_speeds(v_m_s: ArrayLike) -> FloatArray:
+    v = np.asarray(v_m_s, dtype=float)
+    if v.ndim > 1 or v.size == 0:
+        raise ValueError(f"speeds_m_s has shape {v.shape}: expected a non-empty 1-D array of speeds (m/s)")
+    return _positive_array(v, "speeds_m_s", "m/s")
+
+
 def spatial_frequency(f_hz: ArrayLike, v_m_s: float) -> FloatArray:
     """Spatial frequency n = f/v in cycle/m seen at speed v.
 
-    The only place in the package where n = f/v is computed.
+    With :func:`spatial_frequencies` (many speeds), the only place in the package where
+    n = f/v is computed.
 
     Parameters
     ----------
@@ -590,13 +611,32 @@ def spatial_frequency(f_hz: ArrayLike, v_m_s: float) -> FloatArray:
         Vehicle speed in m/s (> 0).
     """
     v = _positive_scalar(v_m_s, "v_m_s", "m/s")
+    return _frequencies(f_hz) / v
+
+
+def spatial_frequencies(f_hz: ArrayLike, speeds_m_s: ArrayLike) -> FloatArray:
+    """Spatial frequencies n = f/v (cycle/m) for many speeds, shape ``(Nv,) + f_hz.shape``.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Temporal frequencies in Hz (finite, >= 0).
+    speeds_m_s : array_like (Nv,)
+        Vehicle speeds in m/s (> 0).
+    """
+    v = _positive_speeds(speeds_m_s)
+    f = _frequencies(f_hz)
+    return f[None, ...] / v.reshape((-1,) + (1,) * f.ndim)
+
+
+def _frequencies(f_hz: ArrayLike) -> FloatArray:
     f = np.asarray(f_hz, dtype=float)
     bad = ~np.isfinite(f) | (f < 0.0)
     if np.any(bad):
         raise ValueError(
             f"f_hz = {float(f[bad].flat[0])!r} is invalid: valid range is 0 <= f_hz < inf (Hz)"
         )
-    return f / v
+    return f
 
 
 def temporal_psd(spatial_psd_values: ArrayLike, v_m_s: float) -> FloatArray:
@@ -614,6 +654,24 @@ def temporal_psd(spatial_psd_values: ArrayLike, v_m_s: float) -> FloatArray:
     """
     v = _positive_scalar(v_m_s, "v_m_s", "m/s")
     return np.asarray(spatial_psd_values, dtype=float) / v
+
+
+def temporal_psds(spatial_psd_values: ArrayLike, speeds_m_s: ArrayLike) -> FloatArray:
+    """:func:`temporal_psd` for many speeds: row k of ``spatial_psd_values`` (evaluated at
+    :func:`spatial_frequencies`) divided by ``speeds_m_s[k]``; m^2/Hz.
+
+    Parameters
+    ----------
+    spatial_psd_values : array_like (Nv, ...)
+        S(n) in m^2/(cycle/m), one row per speed.
+    speeds_m_s : array_like (Nv,)
+        Speeds in m/s (> 0).
+    """
+    v = _positive_speeds(speeds_m_s)
+    s = np.asarray(spatial_psd_values, dtype=float)
+    if s.ndim == 0 or s.shape[0] != v.size:
+        raise ValueError(f"spatial_psd_values has shape {s.shape}: expected ({v.size}, ...) for {v.size} speeds")
+    return s / v.reshape((-1,) + (1,) * (s.ndim - 1))
 
 
 def to_temporal(

@@ -76,13 +76,15 @@ class Context:
 
     def sweep(self, which: str, coherence: str = "partial", parts=None) -> pd.DataFrame:
         """Ride index (wide: index speeds, columns points) for a model and coherence."""
-        key = (which, coherence, parts)
+        if coherence not in track.COHERENCE_MODELS:
+            raise ValueError(f"coherence = {coherence!r}: expected one of {track.COHERENCE_MODELS}")
         cache = self.__dict__.setdefault("_sweeps", {})
-        if key not in cache:
+        if (which, coherence, parts) not in cache:  # every coherence model in one sweep
             frame = ride_sweep(self.models[which], self.grid(which), self.points, self.spec,
-                               self.speeds_m_s, coherence, self.definition, parts=parts)
-            cache[key] = frame.pivot(index="v_m_s", columns="point", values="index")
-        return cache[key]
+                               self.speeds_m_s, track.COHERENCE_MODELS, self.definition, parts=parts)
+            for coh, part in frame.groupby("coherence"):
+                cache[which, coh, parts] = part.pivot(index="v_m_s", columns="point", values="index")
+        return cache[which, coherence, parts]
 
     def psd(self, which: str, coherence: str = "partial", v_m_s: float = 300 / 3.6, quantity="vertical"):
         """(f_hz, DataFrame of PSDs by point) at one speed on the model's peak grid."""
@@ -104,7 +106,7 @@ def _grid(ctx: Context, which: str):
     cache = ctx.__dict__.setdefault("_grids", {})
     if which not in cache:
         m = ctx.models[which]
-        cache[which] = ride_grid(m, *ctx.f_range_hz)
+        cache[which] = ride_grid(m, *ctx.f_range_hz, v_min_m_s=float(np.min(ctx.speeds_m_s)))
     return cache[which]
 
 
