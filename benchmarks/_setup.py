@@ -35,19 +35,6 @@ def outputs(model, points):
     return {name: model.body_vector(p.x_m, p.y_m) for name, p in points.items()}
 
 
-def grid_with_edges(f_min, f_max, breaks, poles, **options):
-    """peak_grid on [f_min, f_max] with forced panel edges at ``breaks`` (e.g. the 0.4, 4 and
-    20 Hz band limits of the ride-index definitions): what a ``breakpoints=`` option of
-    :func:`railride.grid.peak_grid` would return."""
-    import numpy as np
-
-    from railride.grid import FrequencyGrid, peak_grid
-
-    e = [f_min] + sorted(b for b in breaks if f_min < b < f_max) + [f_max]
-    parts = [peak_grid(a, b, poles, **options) for a, b in zip(e[:-1], e[1:])]
-    return FrequencyGrid(np.concatenate([g.f_hz for g in parts]), np.concatenate([g.weights for g in parts]))
-
-
 def git_state() -> str:
     """Commit and uncommitted changes under src/ and data/ (the benchmarks' inputs)."""
     try:

@@ -1,12 +1,18 @@
 """Convergence of the ride index with the frequency grid (issue #6, part 1).
 
 Relative error of the ride index at floor points A-F (flexible car body, partial coherence,
-Table 1 track) from :func:`railride.grid.peak_grid` at several resolutions, against a
-brute-force reference: the trapezoid rule on a uniform grid of 2^20 + 1 points over the
-definition's band, its PSD computed chunk by chunk with ``output_psd(wheel_transfer(...))``.
-The reference's own error is estimated by halving its resolution (2^19 + 1 points).
+Table 1 track) on several frequency grids, against a brute-force reference: the trapezoid rule
+on a uniform grid of 2^20 + 1 points over the definition's band, its PSD computed chunk by
+chunk with ``output_psd(wheel_transfer(...))``. The reference's own error is estimated by
+halving its resolution (2^19 + 1 points).
 
-Run:  .venv/bin/python benchmarks/convergence.py          (about 30 s on one core)
+Speeds: 300 km/h (the target), 25 m/s (90 km/h, the pipeline's slowest speed) and 20 m/s, the
+slowest speed the default 0.5 Hz panels are allowed for (``response.MAX_PANEL_PERIODS`` = 0.5
+period of the 20 m wheelset-span oscillation per panel). Grids whose widest panel exceeds that
+limit at a speed are refused by the library; their errors are still shown (the check bypassed)
+and marked "refused".
+
+Run:  .venv/bin/python benchmarks/convergence.py          (about 40 s on one core)
 
 Not a test: prints a Markdown table (copied into benchmarks/README.md).
 """
@@ -20,17 +26,18 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 import time  # noqa: E402
+from dataclasses import replace  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from _setup import git_state, grid_with_edges, inputs, outputs  # noqa: E402
+from _setup import git_state, inputs, outputs  # noqa: E402
 from railride.frf import PoleResidue  # noqa: E402
 from railride.grid import FrequencyGrid, peak_grid, uniform_grid  # noqa: E402
-from railride.response import band_integrals, output_psd, wheel_transfer  # noqa: E402
-from railride.ride import DEFINITIONS, ride_index_weight  # noqa: E402
+from railride.response import MAX_PANEL_PERIODS, band_integrals, output_psd, wheel_transfer  # noqa: E402
+from railride.ride import DEFINITIONS, ride_grid, ride_index_weight  # noqa: E402
 
 DEFS = ("wb_rms", "band_rms_4_20")
-SPEEDS = {"300 km/h": 300 / 3.6, "90 km/h": 25.0}  # the target is at 300 km/h; 90 km/h is the sweep's slowest
+SPEEDS = {"300 km/h": 300 / 3.6, "25 m/s": 25.0, "20 m/s": 20.0}
 COHERENCE = "partial"
 N_REF = 2**20 + 1
 CHUNK = 2**17  # frequencies per reference block: ~50 MB of transfer functions
@@ -40,6 +47,7 @@ _, POINTS, SPEC, MODELS = inputs()
 MODEL = MODELS["flexible"]
 OUTS = outputs(MODEL, POINTS)
 POLES = PoleResidue.from_model(MODEL).poles
+SPAN = float(np.ptp(MODEL.vehicle.wheelset_x))
 
 
 def reference_ms(definition: str, v: float, n: int = N_REF) -> np.ndarray:
@@ -60,9 +68,14 @@ def reference_ms(definition: str, v: float, n: int = N_REF) -> np.ndarray:
     return acc
 
 
+def refused(grid: FrequencyGrid, v: float) -> bool:
+    return grid.panel_hz is not None and grid.panel_hz * SPAN / v > MAX_PANEL_PERIODS * (1 + 1e-9)
+
+
 def grid_ms(grid: FrequencyGrid, definition: str, v: float, method: str = "pole-residue") -> np.ndarray:
     wt = wheel_transfer(MODEL, grid.f_hz, OUTS, method=method)
-    return band_integrals(wt, grid, SPEC, [v], COHERENCE, weight=ride_index_weight(definition, grid.f_hz))[0]
+    unchecked = replace(grid, panel_hz=None)  # report refused grids' errors too
+    return band_integrals(wt, unchecked, SPEC, [v], COHERENCE, weight=ride_index_weight(definition, grid.f_hz))[0]
 
 
 def index_error(ms: np.ndarray, ref: np.ndarray) -> float:
@@ -70,47 +83,39 @@ def index_error(ms: np.ndarray, ref: np.ndarray) -> float:
     return float(np.max(np.abs(np.sqrt(ms / ref) - 1.0)))
 
 
-def composite(lo: float, hi: float, breaks, **kw) -> FrequencyGrid:
-    """peak_grid with forced panel edges at ``breaks`` (what a ``breakpoints=`` option would do)."""
-    return grid_with_edges(lo, hi, breaks, POLES, **kw)
-
-
 def on_band(**kw):
     return lambda band: peak_grid(*band, POLES, **kw)
 
 
+def pipeline(**kw):
+    """The pipeline's grid: railride.ride.ride_grid on 0.1-100 Hz (band limits as panel edges)."""
+    return lambda band: ride_grid(MODEL, 0.1, 100.0, **kw)
+
+
 # (label, settings, grid factory of the definition's band)
 GRIDS = [
-    ("peak", "defaults (order 8, max_panel_hz 0.5, refine 5)", on_band()),
-    ("peak", "order 2", on_band(order=2)),
-    ("peak", "order 3", on_band(order=3)),
-    ("peak", "order 4", on_band(order=4)),
-    ("peak", "order 6", on_band(order=6)),
-    ("peak", "order 3, max_panel_hz 1", on_band(order=3, max_panel_hz=1.0)),
-    ("peak", "order 4, max_panel_hz 1", on_band(order=4, max_panel_hz=1.0)),
-    ("peak", "order 4, max_panel_hz 2", on_band(order=4, max_panel_hz=2.0)),
-    ("peak", "order 8, refine 2", on_band(refine=2)),
-    ("peak", "order 12", on_band(order=12)),
-    ("peak", "order 8, max_panel_hz 0.2", on_band(max_panel_hz=0.2)),
+    ("pipeline ride_grid(0.1, 100, v_min 25 m/s)", "config defaults (order 8, max_panel_hz 0.5, refine 5)",
+     pipeline(v_min_m_s=25.0)),
+    ("pipeline ride_grid(0.1, 100)", "order 6", pipeline(order=6)),
+    ("pipeline ride_grid(0.1, 100)", "order 4", pipeline(order=4)),
+    ("pipeline ride_grid(0.1, 100)", "order 3", pipeline(order=3)),
+    ("pipeline ride_grid(0.1, 100)", "order 6, max_panel_hz 1", pipeline(order=6, max_panel_hz=1.0)),
+    ("pipeline ride_grid(0.1, 100)", "order 4, max_panel_hz 1", pipeline(order=4, max_panel_hz=1.0)),
+    ("pipeline ride_grid(0.1, 100)", "order 8, max_panel_hz 0.2", pipeline(max_panel_hz=0.2)),
+    ("peak_grid on the definition's band", "defaults", on_band()),
+    ("peak_grid on the definition's band", "order 2", on_band(order=2)),
+    ("peak_grid on the definition's band", "order 4", on_band(order=4)),
+    ("peak_grid on the definition's band", "order 6", on_band(order=6)),
+    ("peak_grid on the definition's band", "order 12", on_band(order=12)),
     ("uniform", "500 points, trapezoid", lambda band: uniform_grid(*band, 500)),
     ("uniform", "1000 points, trapezoid", lambda band: uniform_grid(*band, 1000)),
     ("uniform", "2000 points, trapezoid", lambda band: uniform_grid(*band, 2000)),
     ("uniform", "5000 points, trapezoid", lambda band: uniform_grid(*band, 5000)),
-    # one grid shared by all definitions: the 4 and 20 Hz band edges fall inside panels
-    ("shared peak(0.4, 100)", "defaults", lambda band: peak_grid(0.4, 100.0, POLES)),
-    ("shared peak(0.4, 100)", "order 4", lambda band: peak_grid(0.4, 100.0, POLES, order=4)),
-    ("shared peak(0.4, 100)", "order 6", lambda band: peak_grid(0.4, 100.0, POLES, order=6)),
-    ("shared peak(0.1, 80)", "defaults (as in tests/test_response.py)", lambda band: peak_grid(0.1, 80.0, POLES)),
-    # the pipeline's grid (railride.figures / railride.validation: peak_grid(0.1, 100), config defaults)
-    ("pipeline peak(0.1, 100)", "defaults", lambda band: peak_grid(0.1, 100.0, POLES)),
-    ("pipeline peak(0.1, 100)", "order 4", lambda band: peak_grid(0.1, 100.0, POLES, order=4)),
-    ("pipeline peak(0.1, 100)", "order 6", lambda band: peak_grid(0.1, 100.0, POLES, order=6)),
-    ("pipeline peak(0.1, 100)", "order 8, max_panel_hz 0.2", lambda band: peak_grid(0.1, 100.0, POLES, max_panel_hz=0.2)),
-    ("peak(0.1, 100), edges at 0.4, 4, 20 Hz", "defaults", lambda band: composite(0.1, 100.0, (0.4, 4.0, 20.0))),
-    ("peak(0.1, 100), edges at 0.4, 4, 20 Hz", "order 4, max_panel_hz 1",
-     lambda band: composite(0.1, 100.0, (0.4, 4.0, 20.0), order=4, max_panel_hz=1.0)),
-    ("peak(0.1, 100), edges at 0.4, 4, 20 Hz", "order 6, max_panel_hz 1",
-     lambda band: composite(0.1, 100.0, (0.4, 4.0, 20.0), order=6, max_panel_hz=1.0)),
+    # the pitfall ride_grid avoids: band limits (0.4, 4, 20 Hz) inside Gauss panels
+    ("peak_grid(0.1, 100) without band edges", "defaults", lambda band: peak_grid(0.1, 100.0, POLES)),
+    ("peak_grid(0.1, 100) without band edges", "order 6", lambda band: peak_grid(0.1, 100.0, POLES, order=6)),
+    ("peak_grid(0.1, 100) without band edges", "order 8, max_panel_hz 0.2",
+     lambda band: peak_grid(0.1, 100.0, POLES, max_panel_hz=0.2)),
 ]
 
 
@@ -141,7 +146,7 @@ def main() -> None:
             row.append(str(g.size))
             for sname, v in SPEEDS.items():
                 e = index_error(grid_ms(g, d, v), refs[d, sname])
-                row.append(f"{e:.1e}" + ("" if e < TARGET else " **FAIL**"))
+                row.append(f"{e:.1e}" + ("" if e < TARGET else " **FAIL**") + (" (refused)" if refused(g, v) else ""))
         print("| " + " | ".join(row) + " |")
     print()
     # the evaluation itself (pole-residue) against the direct solve, on the default grid
@@ -150,7 +155,8 @@ def main() -> None:
         v = SPEEDS["300 km/h"]
         e = index_error(grid_ms(g, d, v, "pole-residue"), grid_ms(g, d, v, "direct"))
         print(f"# {d}: pole-residue vs direct solve on the default peak grid: {e:.1e}")
-    print(f"# errors: max over A-F of |index/index_ref - 1|; target {TARGET:g} (0.1 %)")
+    print(f"# errors: max over A-F of |index/index_ref - 1|; target {TARGET:g} (0.1 %); "
+          f"(refused): widest panel > {MAX_PANEL_PERIODS} period of v/{SPAN:g} m at that speed")
     print(f"# total {time.perf_counter() - t0:.1f} s")
 
 

@@ -62,7 +62,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy import signal, stats
+
+# scipy.signal / scipy.stats are imported where used: together they cost ~0.4 s at import,
+# paid by every workflow job that only needs the frequency-domain weightings.
 
 __all__ = [
     "WEIGHTING_NAMES",
@@ -282,6 +284,8 @@ def _digital_sos(name, fs_hz, variant, default_variant="iso8041"):
     for key in ("f1", "f2", "f3", "f4", "f5", "f6"):
         if pw.get(key):
             pw[key] = fs / np.pi * np.tan(np.pi * pw[key] / fs)
+    from scipy import signal
+
     sos = []
     for b, a, _ in _stages(pw):
         bz, az = signal.bilinear(b, a, fs)
@@ -320,6 +324,8 @@ def weight_signal(name: str, x, fs_hz: float, variant: str | None = None) -> np.
     """
     a = _check_signal(x, "x")
     sos = _digital_sos(name, fs_hz, variant)
+    from scipy import signal
+
     return signal.sosfilt(sos, a)
 
 
@@ -403,6 +409,8 @@ def p95_factor_gaussian(b_e_hz: float, block_s: float = BLOCK_S,
     if not 0 < q < 1:
         raise ValueError(f"q={q!r} must be in (0, 1)")
     nu = 2.0 * be * t
+    from scipy import stats
+
     return float(np.sqrt(stats.chi2.ppf(q, nu) / nu))
 
 

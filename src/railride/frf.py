@@ -20,7 +20,6 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from scipy import linalg
-from scipy.optimize import linear_sum_assignment
 
 from .model import Model
 
@@ -199,6 +198,8 @@ def modes(model: Model) -> pd.DataFrame:
         num = np.abs(phi.T @ mass @ v) ** 2
         mac[:, j] = num / (np.einsum("ij,ij->j", phi, mass @ phi) * np.real(np.conj(v) @ mass @ v))
     rows_dup = np.concatenate([np.arange(n), np.arange(n)])
+    from scipy.optimize import linear_sum_assignment  # only for mode naming; ~0.1 s to import
+
     ri, ci = linear_sum_assignment(1.0 - mac[rows_dup])
     assigned: dict[int, list[int]] = {}
     for r, c in zip(rows_dup[ri], ci):
