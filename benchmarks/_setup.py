@@ -1,4 +1,5 @@
-"""Shared inputs of the benchmarks: the paper's vehicle, floor points A-F and Table 1 track.
+"""Shared inputs of the benchmarks: the paper's vehicle, floor points A-F and the pipeline's
+track spectrum (``spectrum`` in config/config.yaml, FRA class 6 by default).
 
 Not part of the library or the test suite. Import after setting thread variables.
 """
@@ -25,7 +26,9 @@ def inputs():
     """(vehicle, points, spectrum, {"rigid": model, "flexible": model})."""
     vehicle = load_vehicle(VEHICLE_CSV)
     points = load_points(POINTS_CSV, vehicle)
-    spectrum = trk.paper_table1()
+    import yaml  # installed with snakemake
+
+    spectrum = trk.by_name(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["spectrum"])
     models = {"rigid": build_model(vehicle, 0, 0), "flexible": build_model(vehicle)}
     return vehicle, points, spectrum, models
 

@@ -4,7 +4,7 @@ One process, one core, the same inputs for every method:
 
 * 307 speeds, np.linspace(25, 110, 307) m/s (90-396 km/h) with the value nearest 83 m/s
   replaced by 83.0 exactly; 6 floor points A-F; rigid and flexible car body; the three
-  coherence models; the paper's ride index ``wb_rms`` (EN 12299 Wb, 0.4-100 Hz); Table 1
+  coherence models; the paper's ride index ``wb_rms`` (EN 12299 Wb, 0.4-100 Hz); the config's
   track; the pipeline's grid ``ride_grid(model, 0.1, 100, v_min_m_s=25)`` with the config
   defaults (one per model; benchmarks/convergence.py: converged to ~1e-11).
 

@@ -1,9 +1,9 @@
 """Convergence of the ride index with the frequency grid (issue #6, part 1).
 
 Relative error of the ride index at floor points A-F (flexible car body, partial coherence,
-Table 1 track) on several frequency grids, against a brute-force reference: the trapezoid rule
-on a uniform grid of 2^20 + 1 points over the definition's band, its PSD computed chunk by
-chunk with ``output_psd(wheel_transfer(...))``. The reference's own error is estimated by
+the config's track spectrum, FRA class 6) on several frequency grids, against a brute-force
+reference: the trapezoid rule on a uniform grid of 2^20 + 1 points over the definition's band,
+its PSD computed chunk by chunk with ``output_psd(wheel_transfer(...))``. The reference's own error is estimated by
 halving its resolution (2^19 + 1 points).
 
 Speeds: 300 km/h (the target), 25 m/s (90 km/h, the pipeline's slowest speed) and 20 m/s, the
@@ -121,7 +121,7 @@ GRIDS = [
 
 def main() -> None:
     t0 = time.perf_counter()
-    print(f"# Ride-index convergence (flexible body, {COHERENCE} coherence, Table 1 track, points A-F)")
+    print(f"# Ride-index convergence (flexible body, {COHERENCE} coherence, track {SPEC.name}, points A-F)")
     print(f"# repository state: {git_state()}")
     refs = {}
     for d in DEFS:

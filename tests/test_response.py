@@ -169,3 +169,18 @@ def test_grid_breakpoints_make_band_integrals_converge(flexible):
     ref = band_integrals(wt_ref, fine, SPEC, [V300], "partial")
     np.testing.assert_allclose(ours, ref, rtol=1e-7)
     assert g.covers(0.4, 100.0) and not g.covers(0.05, 100.0)
+
+
+def test_phase_powers_equal_direct_exponentials():
+    # Oracle: exp(j w dx / v) evaluated directly; successive powers lose <= |k| eps (k <= 8 here).
+    from railride.response import _integer_multiples, _phases
+
+    w = 2 * np.pi * np.linspace(0.1, 100.0, 301)
+    v = np.array([20.0, 83.0, 110.0])
+    dist = np.array([-5.0, 2.5, 15.0, 17.5, 20.0])
+    plan = _integer_multiples(dist)
+    assert plan[0] == 2.5 and list(plan[1]) == [-2, 1, 6, 7, 8]
+    got = _phases(w, v, dist, plan)
+    ref = np.exp(1j * w[None, None, :] * (dist[None, :, None] / v[:, None, None]))
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(_phases(w, v, dist, None), ref, rtol=0, atol=1e-15)

@@ -217,15 +217,19 @@ def _phases(w: np.ndarray, v: np.ndarray, dist: np.ndarray, plan) -> np.ndarray:
     base, ks = plan
     e1 = np.empty((v.size, w.size), dtype=complex)
     exp_into(e1, base)
+    wanted: dict[int, list[int]] = {}
+    for i, k in enumerate(ks):
+        wanted.setdefault(abs(int(k)), []).append(i)
     power, spare = e1.copy(), np.empty_like(e1)
-    for k in range(1, int(np.max(np.abs(ks))) + 1):
+    for k in range(1, max(wanted) + 1):
         if k > 1:
             np.multiply(power, e1, out=spare)
             power, spare = spare, power
-        for i in np.flatnonzero(ks == k):
-            out[:, i] = power
-        for i in np.flatnonzero(ks == -k):  # a distance of the other sign: the conjugate phase
-            np.conjugate(power, out=out[:, i])
+        for i in wanted.get(k, ()):
+            if ks[i] > 0:
+                out[:, i] = power
+            else:  # a distance of the other sign: the conjugate phase
+                np.conjugate(power, out=out[:, i])
     return out
 
 
