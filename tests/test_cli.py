@@ -52,3 +52,37 @@ def test_bad_vehicle_file(tmp_path, capsys):
     bad.write_text("symbol,value,unit\nmc,-1,kg\n")
     assert main(["modes", "--vehicle", str(bad)]) == 2
     assert str(bad) in capsys.readouterr().err
+
+
+def test_sweep_equals_the_library(tmp_path, capsys, flexible, points):
+    # Oracle: ride_sweep called directly on the same grid (same numbers to CSV precision 1e-10).
+    from railride import track
+    from railride.ride import ride_grid, ride_sweep
+
+    out = tmp_path / "sweep.csv"
+    assert main(["sweep", "--vehicle", str(VEHICLE_CSV), "--points", "E;F;20,1.2", "--speeds-kmh", "180:300:60",
+                 "--coherence", "partial,correlated", "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "# partial F: highest wb_rms" in err
+    table = pd.read_csv(out)
+    assert list(table.columns) == ["body", "spectrum", "coherence", "point", "x_m", "y_m", "v_m_s", "v_kmh",
+                                   "index", "definition", "unit"]
+    np.testing.assert_allclose(sorted(set(table.v_kmh)), [180.0, 240.0, 300.0])
+    speeds = np.array([180.0, 240.0, 300.0]) / 3.6
+    ref = ride_sweep(flexible, ride_grid(flexible, v_min_m_s=speeds.min()), {k: points[k] for k in "EF"},
+                     track.fra_class(6), speeds, ("partial", "correlated"), "wb_rms")
+    mine = table[table.point.isin(["E", "F"])].reset_index(drop=True)
+    np.testing.assert_allclose(mine["index"], ref["index"], rtol=1e-9)
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--speeds-kmh", "300:90:1"], "--speeds-kmh = '300:90:1'"),
+    (["--speeds-kmh", "0,100"], "expected speeds 0 < v <= 1000 km/h"),
+    (["--speeds-kmh", "20:400:0.001"], "at most 100000 speeds"),
+    (["--coherence", "perfect"], "coherence = 'perfect'"),
+    (["--definition", "rms"], "--definition = 'rms'"),
+])
+def test_sweep_bad_arguments(args, message, capsys):
+    assert main(["sweep", "--vehicle", str(VEHICLE_CSV), *args]) == 2
+    assert message in capsys.readouterr().err

@@ -145,6 +145,62 @@ def _cmd_psd(args) -> int:
     return 0
 
 
+def _parse_speeds_kmh(text: str):
+    """Speeds from "90:396:2" (first:last:step, km/h, last included when on the step) or "180,270,300"."""
+    import numpy as np
+
+    try:
+        if ":" in text:
+            first, last, step = (float(t) for t in text.split(":"))
+            if not (0 < first <= last and step > 0):
+                raise ValueError
+            count = int(np.floor((last - first) / step + 1e-9)) + 1
+            if count > 100_000:
+                raise ValueError
+            speeds = first + step * np.arange(count)
+        else:
+            speeds = np.array([float(t) for t in text.split(",") if t.strip()])
+    except ValueError:
+        raise ValueError(
+            f"--speeds-kmh = {text!r}: expected 'first:last:step' with 0 < first <= last, step > 0 and "
+            "at most 100000 speeds, or a comma-separated list, in km/h"
+        ) from None
+    if speeds.size == 0 or not np.all(np.isfinite(speeds)) or np.any(speeds <= 0) or np.any(speeds > 1000):
+        raise ValueError(f"--speeds-kmh = {text!r}: expected speeds 0 < v <= 1000 km/h")
+    return speeds
+
+
+def _cmd_sweep(args) -> int:
+    from . import track
+    from .ride import DEFINITIONS, ride_grid, ride_sweep
+
+    speeds_kmh = _parse_speeds_kmh(args.speeds_kmh)
+    if args.definition not in DEFINITIONS:
+        raise ValueError(f"--definition = {args.definition!r}: expected one of {sorted(DEFINITIONS)}")
+    coherences = track.COHERENCE_MODELS if args.coherence == "all" else tuple(args.coherence.split(","))
+    model = _build(args)
+    points = _parse_points(args.points, args.points_file, model.vehicle)
+    spectrum = track.by_name(args.spectrum)
+    speeds = speeds_kmh / 3.6
+    grid = ride_grid(model, v_min_m_s=float(speeds.min()))
+    table = ride_sweep(model, grid, points, spectrum, speeds, coherences, args.definition)
+    table.insert(0, "body", "rigid" if model.is_rigid else "flexible")
+    table.insert(1, "spectrum", spectrum.name)
+    table.insert(4, "x_m", table["point"].map({k: p.x_m for k, p in points.items()}))
+    table.insert(5, "y_m", table["point"].map({k: p.y_m for k, p in points.items()}))
+    if args.out:
+        write_csv_atomic(table, args.out)
+        print(f"wrote {len(table)} rows to {args.out}")
+    else:
+        table.to_csv(sys.stdout, index=False, float_format="%.8g")
+    unit = DEFINITIONS[args.definition].unit
+    for (coh, name), part in table.groupby(["coherence", "point"], sort=False):
+        worst = part.loc[part["index"].idxmax()]
+        print(f"# {coh} {name}: highest {args.definition} {worst['index']:.4g} {unit} at {worst['v_kmh']:.1f} km/h "
+              f"({len(part)} speeds, grid {grid.size} frequencies)", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="railride", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -166,13 +222,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--f-max", type=float, default=40.0, help="highest frequency, Hz")
     p.add_argument("--out", help="CSV file to write (default: standard output)")
     p.set_defaults(func=_cmd_psd)
+
+    p = sub.add_parser("sweep", help="ride index at floor points against speed (Figs. 12-15)")
+    _model_args(p)
+    p.add_argument("--spectrum", default="fra6", help="track spectrum: paper_table1, fra1..fra6, german_low, german_high or a CSV path")
+    p.add_argument("--coherence", default="all",
+                   help="'all' or comma-separated coherence models: correlated, uncorrelated, partial")
+    p.add_argument("--speeds-kmh", default="90:396:1", help="'first:last:step' or a comma-separated list, km/h")
+    p.add_argument("--points", default="A;B;C;D;E;F", help="';'-separated point names or x,y pairs in m")
+    p.add_argument("--points-file", help="named floor points CSV (default: <vehicle>_points.csv)")
+    p.add_argument("--definition", default="wb_rms", help="ride index (railride.ride.DEFINITIONS); default the paper's")
+    p.add_argument("--out", help="CSV file to write (default: standard output)")
+    p.set_defaults(func=_cmd_sweep)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    if getattr(args, "command", None) == "psd" and not args.points_file:
+    if getattr(args, "command", None) in ("psd", "sweep") and not args.points_file:
         default = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
         args.points_file = str(default) if default.is_file() else None
     try:
