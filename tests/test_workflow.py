@@ -97,3 +97,24 @@ def test_bad_config_value_fails_naming_the_key(tree, bad, key):
     assert proc.returncode != 0
     out = proc.stdout + proc.stderr
     assert "validat" in out.lower() and key in out, out[-2000:]
+
+
+def test_config_schema_and_library_agree():
+    # Oracle: the library's own name tables; the schema's enums are written by hand.
+    import numpy as np
+    import yaml
+
+    from railride import track
+    from railride.figures import speed_grid
+    from railride.ride import DEFINITIONS
+    from railride.validation import Context
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    props = schema["properties"]
+    assert set(props["ride_index"]["enum"]) == set(DEFINITIONS)
+    assert set(props["coherence"]["enum"]) == set(track.COHERENCE_MODELS)
+    assert set(props["spectrum"]["anyOf"][0]["enum"]) == set(track.SPECTRUM_NAMES)
+    # the claims tests (Context defaults) and the workflow's validation use the same speeds
+    s = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["ride"]["speeds"]
+    np.testing.assert_array_equal(Context().speeds_m_s,
+                                  speed_grid(s["min_m_s"], s["max_m_s"], s["step_m_s"], s["include_m_s"]))

@@ -189,22 +189,35 @@ def layout(frame: pd.DataFrame) -> Figure:
 
 
 # ---------------------------------------------------------------------------- Figs. 7, 8
-def psd_points(frame: pd.DataFrame, features: Sequence[dict] | None = None) -> Figure:
-    """Figs. 7, 8: PSD at several points; linear (left) and logarithmic (right) scale."""
+def _linear_and_log(frame: pd.DataFrame, group_col: str, y_col: str, labels: dict, y_labels: tuple[str, str],
+                    decades: float, features: Sequence[dict] | None) -> Figure:
+    """Two panels of ``y_col`` against frequency, one curve per value of ``group_col``: linear
+    scale (left, with the feature marks) and logarithmic scale (right, zeros not drawn)."""
     fig, axes = _figure(1, 2, figsize=(7.2, 3.4))
-    points = list(dict.fromkeys(frame["point"]))
-    colour = _colours(len(points))
+    groups = list(dict.fromkeys(frame[group_col]))
+    colour = _colours(len(groups))
     for j, log in enumerate((False, True)):
         ax = axes[0, j]
-        for k, p in enumerate(points):
-            g = frame[frame["point"] == p]
-            ax.plot(g["f_hz"], g[PSD_V], color=colour[k], label=f"Point {p}")
-        _psd_axes(ax, log, LABEL_PSD_V if j == 0 else r"PSD ((m/s$^2$)$^2$/Hz), log scale")
+        for k, name in enumerate(groups):
+            g = frame[frame[group_col] == name]
+            y = g[y_col].to_numpy()
+            if log:
+                y = np.where(y > 0, y, np.nan)
+            ax.plot(g["f_hz"], y, color=colour[k], label=labels.get(name, name))
+        _psd_axes(ax, log, y_labels[j])
         if log:
-            _log_limits(ax, frame[PSD_V].to_numpy(), 5.0)
+            _log_limits(ax, frame[y_col].to_numpy(), decades)
         ax.set_xlim(frame["f_hz"].min(), frame["f_hz"].max())
         _features(ax, features if j == 0 else None)
     axes[0, 0].legend(loc="upper right")
+    return fig
+
+
+def psd_points(frame: pd.DataFrame, features: Sequence[dict] | None = None) -> Figure:
+    """Figs. 7, 8: PSD at several points; linear (left) and logarithmic (right) scale."""
+    labels = {p: f"Point {p}" for p in frame["point"].unique()}
+    fig = _linear_and_log(frame, "point", PSD_V, labels, (LABEL_PSD_V, r"PSD ((m/s$^2$)$^2$/Hz), log scale"),
+                          5.0, features)
     fig.suptitle(f"Flexible car body, {_speed_text(frame)}")
     return fig
 
@@ -234,23 +247,8 @@ def coherence(frame: pd.DataFrame) -> Figure:
 # ---------------------------------------------------------------------------- Figs. 10, 11
 def roll_coherence(frame: pd.DataFrame, features: Sequence[dict] | None = None) -> Figure:
     """Fig. 10: roll acceleration PSD for the three coherence models; linear and log panels."""
-    fig, axes = _figure(1, 2, figsize=(7.2, 3.4))
-    models = list(dict.fromkeys(frame["coherence"]))
-    colour = _colours(len(models))
-    for j, log in enumerate((False, True)):
-        ax = axes[0, j]
-        for k, m in enumerate(models):
-            g = frame[frame["coherence"] == m]
-            y = g[PSD_R].to_numpy()
-            if log:
-                y = np.where(y > 0, y, np.nan)
-            ax.plot(g["f_hz"], y, color=colour[k], label=COHERENCE_LABELS.get(m, m))
-        _psd_axes(ax, log, LABEL_PSD_R if j == 0 else r"PSD ((rad/s$^2$)$^2$/Hz), log scale")
-        if log:
-            _log_limits(ax, frame[PSD_R].to_numpy(), 6.0)
-        ax.set_xlim(frame["f_hz"].min(), frame["f_hz"].max())
-        _features(ax, features if j == 0 else None)
-    axes[0, 0].legend(loc="upper right")
+    fig = _linear_and_log(frame, "coherence", PSD_R, COHERENCE_LABELS,
+                          (LABEL_PSD_R, r"PSD ((rad/s$^2$)$^2$/Hz), log scale"), 6.0, features)
     fig.suptitle(f"Roll acceleration at point {', '.join(sorted(set(frame['point'])))}, "
                  f"flexible car body, {_speed_text(frame)}")
     return fig

@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from . import track
+from .figures import speed_grid
 from .model import build_model
 from .parameters import load_points, load_vehicle
 from .response import averaging_frequencies, output_psd, wheel_transfer
@@ -42,7 +43,8 @@ class Context:
     definition : str
         Ride-index definition (:data:`railride.ride.DEFINITIONS`).
     speeds_m_s : ndarray
-        Speed grid of the ride-index claims, m/s (must contain 83.0).
+        Speed grid of the ride-index claims, m/s (must contain 83.0); default the workflow's
+        (config/config.yaml ``ride.speeds``: 25-110 m/s in 0.25 m/s steps, 341 speeds).
     f_range_hz : (float, float)
         Band of the frequency grids, Hz.
     """
@@ -51,7 +53,7 @@ class Context:
     points_csv: Path = ROOT / "data/vehicles/shinkansen100_points.csv"
     spectrum: str = "fra6"
     definition: str = PAPER_DEFINITION
-    speeds_m_s: np.ndarray = field(default_factory=lambda: np.union1d(np.linspace(25, 110, 307), [V_WORST]))
+    speeds_m_s: np.ndarray = field(default_factory=lambda: speed_grid(25.0, 110.0, 0.25, [V_WORST]))
     f_range_hz: tuple[float, float] = (0.1, 100.0)
 
     @cached_property
