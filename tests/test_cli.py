@@ -86,3 +86,21 @@ def test_sweep_equals_the_library(tmp_path, capsys, flexible, points):
 def test_sweep_bad_arguments(args, message, capsys):
     assert main(["sweep", "--vehicle", str(VEHICLE_CSV), *args]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible, points):
+    # Oracle: trapezoid rule on 2^17 + 1 uniform points (step 1.5e-4 Hz, converged to < 1e-6 for
+    # these smooth-but-oscillating spectra); the CLI prints 4 significant digits -> rtol 1e-3.
+    from railride import track
+    from railride.grid import uniform_grid
+    from railride.response import output_psd, wheel_transfer
+
+    assert main(["psd", "--vehicle", str(VEHICLE_CSV), "--points", "F", "--speed-kmh", "30",
+                 "--f-min", "0.5", "--f-max", "20", "--out", "/dev/null"]) == 0
+    err = capsys.readouterr().err
+    printed = float(err.split("r.m.s. ")[1].split()[0])
+    g = uniform_grid(0.5, 20.0, 2**17 + 1)
+    p = points["F"]
+    wt = wheel_transfer(flexible, g.f_hz, {"F": flexible.body_vector(p.x_m, p.y_m)})
+    ref = np.sqrt(g.integrate(output_psd(wt, track.fra_class(6), 30 / 3.6, "partial")[:, 0]))
+    assert printed == pytest.approx(ref, rel=1e-3)

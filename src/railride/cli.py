@@ -106,9 +106,8 @@ def _cmd_psd(args) -> int:
     import numpy as np
 
     from . import track
-    from .frf import PoleResidue
-    from .grid import peak_grid
     from .response import output_psd, wheel_transfer
+    from .ride import ride_grid
 
     if not 0 < args.speed_kmh <= 1000:
         raise ValueError(f"--speed-kmh = {args.speed_kmh!r}: expected 0 < v <= 1000 km/h")
@@ -117,7 +116,10 @@ def _cmd_psd(args) -> int:
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
-    grid = peak_grid(args.f_min, args.f_max, PoleResidue.from_model(model).poles)
+    v = args.speed_kmh / 3.6
+    # refined at the poles, panels narrow enough for the wheelset delays at this speed (the r.m.s.
+    # printed below is a quadrature over the grid)
+    grid = ride_grid(model, args.f_min, args.f_max, v_min_m_s=v)
     if args.quantity == "vertical":
         rows = {k: model.body_vector(p.x_m, p.y_m) for k, p in points.items()}
         column = "psd_m2_s4_per_hz"
@@ -125,7 +127,6 @@ def _cmd_psd(args) -> int:
         rows = {k: model.roll_vector(p.x_m) for k, p in points.items()}
         column = "psd_rad2_s4_per_hz"
     wt = wheel_transfer(model, grid.f_hz, rows)
-    v = args.speed_kmh / 3.6
     psd = output_psd(wt, spectrum, v, args.coherence)
     frames = []
     for j, (name, p) in enumerate(points.items()):
