@@ -6,11 +6,10 @@ reference: the trapezoid rule on a uniform grid of 2^20 + 1 points over the defi
 its PSD computed chunk by chunk with ``output_psd(wheel_transfer(...))``. The reference's own error is estimated by
 halving its resolution (2^19 + 1 points).
 
-Speeds: 300 km/h (the target), 25 m/s (90 km/h, the pipeline's slowest speed) and 20 m/s, the
-slowest speed the default 0.5 Hz panels are allowed for (``response.MAX_PANEL_PERIODS`` = 0.5
-period of the 20 m wheelset-span oscillation per panel). Grids whose widest panel exceeds that
-limit at a speed are refused by the library; their errors are still shown (the check bypassed)
-and marked "refused".
+Speeds: 300 km/h (the target), 25 m/s (90 km/h, the pipeline's slowest speed), 8 m/s and 5 m/s
+(slow enough for the wheelset delays to matter: the default order-8 0.5 Hz panels are accepted
+down to 5.6 m/s, ``response.check_delay_resolution`` with ``DELAY_RTOL`` = 1e-6). Grids the
+library refuses at a speed are still evaluated (the check bypassed) and marked "refused".
 
 Run:  .venv/bin/python benchmarks/convergence.py          (about 40 s on one core)
 
@@ -33,11 +32,11 @@ import numpy as np  # noqa: E402
 from _setup import git_state, inputs, outputs  # noqa: E402
 from railride.frf import PoleResidue  # noqa: E402
 from railride.grid import FrequencyGrid, peak_grid, uniform_grid  # noqa: E402
-from railride.response import MAX_PANEL_PERIODS, band_integrals, output_psd, wheel_transfer  # noqa: E402
+from railride.response import DELAY_RTOL, band_integrals, check_delay_resolution, output_psd, wheel_transfer  # noqa: E402
 from railride.ride import DEFINITIONS, ride_grid, ride_index_weight  # noqa: E402
 
 DEFS = ("wb_rms", "band_rms_4_20")
-SPEEDS = {"300 km/h": 300 / 3.6, "25 m/s": 25.0, "20 m/s": 20.0}
+SPEEDS = {"300 km/h": 300 / 3.6, "25 m/s": 25.0, "8 m/s": 8.0, "5 m/s": 5.0}
 COHERENCE = "partial"
 N_REF = 2**20 + 1
 CHUNK = 2**17  # frequencies per reference block: ~50 MB of transfer functions
@@ -69,7 +68,11 @@ def reference_ms(definition: str, v: float, n: int = N_REF) -> np.ndarray:
 
 
 def refused(grid: FrequencyGrid, v: float) -> bool:
-    return grid.panel_hz is not None and grid.panel_hz * SPAN / v > MAX_PANEL_PERIODS * (1 + 1e-9)
+    try:
+        check_delay_resolution(grid, SPAN, v)
+    except ValueError:
+        return True
+    return False
 
 
 def grid_ms(grid: FrequencyGrid, definition: str, v: float, method: str = "pole-residue") -> np.ndarray:
@@ -96,6 +99,9 @@ def pipeline(**kw):
 GRIDS = [
     ("pipeline ride_grid(0.1, 100, v_min 25 m/s)", "config defaults (order 8, max_panel_hz 0.5, refine 5)",
      pipeline(v_min_m_s=25.0)),
+    ("ride_grid(0.1, 100, v_min 5 m/s)", "defaults", pipeline(v_min_m_s=5.0)),
+    ("ride_grid(0.1, 100, v_min 25 m/s)", "order 4", pipeline(v_min_m_s=25.0, order=4)),
+    ("ride_grid(0.1, 100, v_min 5 m/s)", "order 4", pipeline(v_min_m_s=5.0, order=4)),
     ("pipeline ride_grid(0.1, 100)", "order 6", pipeline(order=6)),
     ("pipeline ride_grid(0.1, 100)", "order 4", pipeline(order=4)),
     ("pipeline ride_grid(0.1, 100)", "order 3", pipeline(order=3)),
@@ -156,7 +162,7 @@ def main() -> None:
         e = index_error(grid_ms(g, d, v, "pole-residue"), grid_ms(g, d, v, "direct"))
         print(f"# {d}: pole-residue vs direct solve on the default peak grid: {e:.1e}")
     print(f"# errors: max over A-F of |index/index_ref - 1|; target {TARGET:g} (0.1 %); "
-          f"(refused): widest panel > {MAX_PANEL_PERIODS} period of v/{SPAN:g} m at that speed")
+          f"(refused): the library refuses the grid at that speed (delay oscillation bound > {DELAY_RTOL:g})")
     print(f"# total {time.perf_counter() - t0:.1f} s")
 
 

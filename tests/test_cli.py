@@ -61,7 +61,7 @@ def test_sweep_equals_the_library(tmp_path, capsys, flexible, points):
 
     out = tmp_path / "sweep.csv"
     assert main(["sweep", "--vehicle", str(VEHICLE_CSV), "--points", "E;F;20,1.2", "--speeds-kmh", "180:300:60",
-                 "--coherence", "partial,correlated", "--out", str(out)]) == 0
+                 "--coherence", "partial, correlated", "--out", str(out)]) == 0
     err = capsys.readouterr().err
     assert "# partial F: highest wb_rms" in err
     table = pd.read_csv(out)
@@ -73,6 +73,14 @@ def test_sweep_equals_the_library(tmp_path, capsys, flexible, points):
                      track.fra_class(6), speeds, ("partial", "correlated"), "wb_rms")
     mine = table[table.point.isin(["E", "F"])].reset_index(drop=True)
     np.testing.assert_allclose(mine["index"], ref["index"], rtol=1e-9)
+    # the x,y point is the floor point at x = 20 m, y = 1.2 m
+    from railride.parameters import FloorPoint
+
+    xy = ride_sweep(flexible, ride_grid(flexible, v_min_m_s=speeds.min()), {"p": FloorPoint("p", 20.0, 1.2)},
+                    track.fra_class(6), speeds, ("partial", "correlated"), "wb_rms")
+    mine = table[table.point == "(20,1.2)"].reset_index(drop=True)
+    assert (mine.x_m == 20.0).all() and (mine.y_m == 1.2).all()
+    np.testing.assert_allclose(mine["index"], xy["index"], rtol=1e-9)
     assert not list(tmp_path.glob(".*.tmp"))
 
 
@@ -80,7 +88,8 @@ def test_sweep_equals_the_library(tmp_path, capsys, flexible, points):
     (["--speeds-kmh", "300:90:1"], "--speeds-kmh = '300:90:1'"),
     (["--speeds-kmh", "0,100"], "expected speeds 0 < v <= 1000 km/h"),
     (["--speeds-kmh", "20:400:0.001"], "at most 100000 speeds"),
-    (["--coherence", "perfect"], "coherence = 'perfect'"),
+    (["--coherence", "perfect"], "--coherence = 'perfect'"),
+    (["--speeds-kmh", "0.01,100"], "v_min_m_s = 0.0027"),
     (["--definition", "rms"], "--definition = 'rms'"),
 ])
 def test_sweep_bad_arguments(args, message, capsys):
@@ -88,19 +97,20 @@ def test_sweep_bad_arguments(args, message, capsys):
     assert message in capsys.readouterr().err
 
 
-def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible, points):
-    # Oracle: trapezoid rule on 2^17 + 1 uniform points (step 1.5e-4 Hz, converged to < 1e-6 for
-    # these smooth-but-oscillating spectra); the CLI prints 4 significant digits -> rtol 1e-3.
+def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible):
+    # Oracle: trapezoid rule on 2^18 + 1 uniform points over 4-20 Hz (step 6.1e-5 Hz; ~1e-8 at
+    # this speed, tests/test_ride.py). At 10.8 km/h (3 m/s) the wheelset delays oscillate with a
+    # period of 0.15 Hz: the default 0.5 Hz panels are 1.3e-4 off in r.m.s., the speed-aware grid
+    # agrees; 6 printed digits -> rtol 1e-5.
     from railride import track
     from railride.grid import uniform_grid
     from railride.response import output_psd, wheel_transfer
 
-    assert main(["psd", "--vehicle", str(VEHICLE_CSV), "--points", "F", "--speed-kmh", "30",
-                 "--f-min", "0.5", "--f-max", "20", "--out", "/dev/null"]) == 0
+    assert main(["psd", "--vehicle", str(VEHICLE_CSV), "--points", "24.5,0", "--speed-kmh", "10.8",
+                 "--f-min", "4", "--f-max", "20", "--out", "/dev/null"]) == 0
     err = capsys.readouterr().err
     printed = float(err.split("r.m.s. ")[1].split()[0])
-    g = uniform_grid(0.5, 20.0, 2**17 + 1)
-    p = points["F"]
-    wt = wheel_transfer(flexible, g.f_hz, {"F": flexible.body_vector(p.x_m, p.y_m)})
-    ref = np.sqrt(g.integrate(output_psd(wt, track.fra_class(6), 30 / 3.6, "partial")[:, 0]))
-    assert printed == pytest.approx(ref, rel=1e-3)
+    g = uniform_grid(4.0, 20.0, 2**18 + 1)
+    wt = wheel_transfer(flexible, g.f_hz, {"E": flexible.body_vector(24.5, 0.0)})
+    ref = np.sqrt(g.integrate(output_psd(wt, track.fra_class(6), 3.0, "partial")[:, 0]))
+    assert printed == pytest.approx(ref, rel=1e-5)

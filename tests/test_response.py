@@ -90,9 +90,9 @@ def test_all_coherences_at_once_equal_one_at_a_time(flexible, outputs):
     for coherence in trk.COHERENCE_MODELS:
         one = band_integrals_by_coherence(wt, g, SPEC, speeds, [coherence])[coherence]
         np.testing.assert_allclose(both[coherence], one, rtol=1e-13)
-        i = 11
-        ref = g.integrate(output_psd(wt, SPEC, speeds[i], coherence), axis=0)
-        np.testing.assert_allclose(both[coherence][i], ref, rtol=1e-10)
+        for i, v in enumerate(speeds):  # several speeds per block (default block size)
+            ref = g.integrate(output_psd(wt, SPEC, v, coherence), axis=0)
+            np.testing.assert_allclose(both[coherence][i], ref, rtol=1e-10)
 
 
 def test_incommensurate_wheelset_spacing_uses_direct_phases(vehicle):
@@ -117,17 +117,23 @@ def test_incommensurate_wheelset_spacing_uses_direct_phases(vehicle):
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"coherences": ["partial", "imperfect"]}, "coherence = 'imperfect'"),
+        ({"coherences": ["partial", "imperfect"]}, "coherences: 'imperfect' is not a coherence model"),
         ({"coherences": []}, "coherences = \\[\\]"),
+        ({"coherences": None}, "coherences = None: expected a name or a sequence"),
         ({"speeds_m_s": [50.0, -1.0]}, "speeds_m_s = -1.0"),
         ({"speeds_m_s": []}, "speeds_m_s"),
-        ({"weight": np.ones(3)}, "weight: expected"),
+        ({"weight": np.ones(3)}, "weight has shape \\(3,\\)"),
+        ({"weight": "nan"}, "weight\\[0\\] = "),
         ({"max_block_mib": 0.0}, "max_block_mib = 0.0"),
+        ({"max_block_mib": "four"}, "max_block_mib = 'four'"),
+        ({"delay_rtol": -1.0}, "delay_rtol = -1.0"),
     ],
 )
 def test_band_integrals_bad_input(flexible, outputs, kwargs, match):
     g = peak_grid(1.0, 20.0)
     wt = wheel_transfer(flexible, g.f_hz, outputs)
+    if isinstance(kwargs.get("weight"), str):  # a NaN at one frequency
+        kwargs = {"weight": np.where(np.arange(g.size) == 0, np.nan, 1.0)}
     args = {"speeds_m_s": [50.0], **kwargs}
     with pytest.raises(ValueError, match=match):
         band_integrals_by_coherence(wt, g, SPEC, **args)

@@ -1,14 +1,15 @@
 """Ride index sweeps (railride.ride). Oracles: the one-speed quadrature of output_psd (itself
 equal to Eq. 21's double sum, tests/test_response.py), a uniform 2^18-point trapezoid
-reference of the band integral (converged to ~1e-9, benchmarks/README.md), and the definition
-of the grid's panel-width limit."""
+reference of the band integral, and the quadrature rules' error bounds for the delay
+oscillations (railride.grid.oscillation_limit)."""
 
 import numpy as np
 import pytest
 
 from railride import track as trk
 from railride.grid import uniform_grid
-from railride.response import MAX_PANEL_PERIODS, band_integrals, output_psd, wheel_transfer
+from railride.grid import oscillation_limit
+from railride.response import DELAY_RTOL, band_integrals, output_psd, wheel_transfer
 from railride.ride import DEFINITIONS, ride_grid, ride_index_weight, ride_sweep
 
 SPEC = trk.fra_class(6)
@@ -37,31 +38,56 @@ def test_ride_grid_panels_follow_the_slowest_speed(flexible):
     span = x.max() - x.min()
     default = ride_grid(flexible)
     assert default.panel_hz == pytest.approx(0.5)
-    slow = ride_grid(flexible, v_min_m_s=8.0)
-    assert slow.panel_hz <= MAX_PANEL_PERIODS * 8.0 / span * (1 + 1e-12)
+    assert (default.rule, default.order) == ("gauss-legendre", 8)
+    slow = ride_grid(flexible, v_min_m_s=3.0)
+    assert slow.panel_hz == pytest.approx(oscillation_limit(DELAY_RTOL, "gauss-legendre", 8) * 3.0 / span, rel=1e-12)
     assert slow.size > default.size
-    # faster speeds than the default's limit keep the default grid
-    assert ride_grid(flexible, v_min_m_s=60.0).size == default.size
+    low_order = ride_grid(flexible, v_min_m_s=25.0, order=4)
+    assert low_order.panel_hz <= oscillation_limit(DELAY_RTOL, "gauss-legendre", 4) * 25.0 / span * (1 + 1e-12)
+    # speeds the default panels already serve keep the default grid
+    assert ride_grid(flexible, v_min_m_s=25.0).size == default.size
     with pytest.raises(ValueError, match="v_min_m_s = -1.0"):
         ride_grid(flexible, v_min_m_s=-1.0)
+    with pytest.raises(ValueError, match="v_min_m_s = 'fast'"):
+        ride_grid(flexible, v_min_m_s="fast")
+
+
+def test_oscillation_limit_is_the_gauss_bound():
+    # Oracle: the Gauss-Legendre remainder 2^(2n+1)(n!)^4/((2n+1)((2n)!)^3) f^(2n) for n = 2
+    # (32 * 16 / (5 * 24^3) = 0.0074) with f = exp(j a x), a = pi * periods; relative to length 2.
+    from math import pi
+
+    p = oscillation_limit(1e-6, "gauss-legendre", 2)
+    assert 32 * 16 / (5 * 24**3) * (pi * p) ** 4 / 2 == pytest.approx(1e-6, rel=1e-12)
+    assert oscillation_limit(1e-6, "trapezoid") == pytest.approx((12e-6) ** 0.5 / (2 * pi), rel=1e-15)
+    orders = [oscillation_limit(1e-6, "gauss-legendre", n) for n in (1, 2, 4, 6, 8, 12)]
+    assert orders == sorted(orders)
+    with pytest.raises(ValueError, match="rule = 'simpson'"):
+        oscillation_limit(1e-6, "simpson")
 
 
 def test_slow_speed_needs_and_gets_a_finer_grid(flexible):
-    # At 8 m/s the 20 m wheelset span oscillates with a period of 0.4 Hz in frequency; the
-    # default 0.5 Hz panels cannot integrate it and the sweep refuses them. The speed-aware
-    # grid agrees with a uniform 2^18 + 1 point trapezoid reference (step 6e-5 Hz) to 1e-7.
+    # At 3 m/s the 20 m wheelset span oscillates with a period of 0.15 Hz in frequency: 3.3
+    # periods per default 0.5 Hz panel, beyond the order-8 bound (1.78 at DELAY_RTOL). The sweep
+    # refuses that grid, whose error would be 2.6e-4; the speed-aware grid agrees with a uniform
+    # 2^18 + 1 point trapezoid reference (step 6.1e-5 Hz: bound 2e-6, ~1e-8 in fact) to 1e-6.
+    from dataclasses import replace
+
     rows = {"E": flexible.body_vector(24.5, 0.0)}
-    v = 8.0
+    v = 3.0
+    fine = uniform_grid(4.0, 20.0, 2**18 + 1)
+    ref = band_integrals(wheel_transfer(flexible, fine.f_hz, rows), fine, SPEC, [v], "partial")
     default = ride_grid(flexible)
     wt = wheel_transfer(flexible, default.f_hz, rows)
-    with pytest.raises(ValueError, match="speeds_m_s = 8.0: below 20 m/s"):
-        band_integrals(wt, default, SPEC, [v, 30.0])
+    w = ride_index_weight("band_ms_4_20", default.f_hz)
+    with pytest.raises(ValueError, match="speeds_m_s = 3.0: below 5.624 m/s"):
+        band_integrals(wt, default, SPEC, [v, 30.0], weight=w)
+    unchecked = band_integrals(wt, replace(default, panel_hz=None), SPEC, [v], weight=w)
+    assert abs(unchecked[0, 0] / ref[0, 0] - 1) > 1e-5
     g = ride_grid(flexible, v_min_m_s=v)
     wt = wheel_transfer(flexible, g.f_hz, rows)
     ours = band_integrals(wt, g, SPEC, [v], "partial", weight=ride_index_weight("band_ms_4_20", g.f_hz))
-    fine = uniform_grid(4.0, 20.0, 2**18 + 1)
-    ref = band_integrals(wheel_transfer(flexible, fine.f_hz, rows), fine, SPEC, [v], "partial")
-    np.testing.assert_allclose(ours, ref, rtol=1e-7)
+    np.testing.assert_allclose(ours, ref, rtol=1e-6)
 
 
 def test_ride_sweep_rejects_a_grid_that_misses_the_band(flexible, points):

@@ -142,7 +142,7 @@ def _cmd_psd(args) -> int:
         table.to_csv(sys.stdout, index=False, float_format="%.8g")
     rms = np.sqrt(np.array([grid.integrate(psd[:, j]) for j in range(psd.shape[1])]))
     for name, r in zip(points, rms):
-        print(f"# {name}: r.m.s. {r:.4g} ({'m/s^2' if args.quantity == 'vertical' else 'rad/s^2'}) over {args.f_min:g}-{args.f_max:g} Hz", file=sys.stderr)
+        print(f"# {name}: r.m.s. {r:.6g} ({'m/s^2' if args.quantity == 'vertical' else 'rad/s^2'}) over {args.f_min:g}-{args.f_max:g} Hz", file=sys.stderr)
     return 0
 
 
@@ -178,7 +178,14 @@ def _cmd_sweep(args) -> int:
     speeds_kmh = _parse_speeds_kmh(args.speeds_kmh)
     if args.definition not in DEFINITIONS:
         raise ValueError(f"--definition = {args.definition!r}: expected one of {sorted(DEFINITIONS)}")
-    coherences = track.COHERENCE_MODELS if args.coherence == "all" else tuple(args.coherence.split(","))
+    if args.coherence.strip() == "all":
+        coherences = track.COHERENCE_MODELS
+    else:
+        coherences = tuple(c.strip() for c in args.coherence.split(",") if c.strip())
+        unknown = [c for c in coherences if c not in track.COHERENCE_MODELS]
+        if unknown or not coherences:
+            raise ValueError(f"--coherence = {args.coherence!r}: expected 'all' or comma-separated names from "
+                             f"{', '.join(track.COHERENCE_MODELS)}")
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)

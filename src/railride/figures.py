@@ -360,7 +360,8 @@ def ride_sweeps(
     """Ride index against speed at every point, for each model variant and coherence model.
 
     One frequency grid and response per variant (:func:`railride.ride.ride_grid`, resolving
-    the slowest speed); all speeds and coherence models at once (:func:`railride.ride.ride_sweep`). Columns: ``model, coherence, point, v_m_s, v_kmh,
+    the slowest speed); all speeds and coherence models at once
+    (:func:`railride.ride.ride_sweep`). Columns: ``model, coherence, point, v_m_s, v_kmh,
     index, definition, unit``.
     """
     speeds = np.asarray(speeds_m_s, dtype=float)

@@ -15,11 +15,19 @@ response serves every speed of a sweep.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FrequencyGrid", "peak_grid", "uniform_grid"]
+__all__ = ["MAX_NODES", "RULES", "FrequencyGrid", "oscillation_limit", "peak_grid", "uniform_grid"]
+
+
+RULES = ("gauss-legendre", "trapezoid")
+
+#: Largest grid :func:`peak_grid` builds (the wheelset transfer functions of 6 outputs alone then
+#: take ~0.8 GB); a request beyond it is a mistake (e.g. a sweep down to 0.01 km/h).
+MAX_NODES = 2_000_000
 
 
 @dataclass(frozen=True)
@@ -35,16 +43,19 @@ class FrequencyGrid:
     band_hz : (float, float) or None
         Integration band, Hz (the outer panel edges, not the nodes).
     panel_hz : float or None
-        Widest panel (Gauss grids) or step (uniform grids), Hz: the quadrature resolves
-        oscillations ``exp(j 2 pi f T)`` only while ``panel_hz * T`` stays well below one period
-        (checked by :func:`railride.response.band_integrals_by_coherence` for the wheelset
-        delays T = dx / v). ``None``: unknown, not checked.
+        Widest panel (Gauss-Legendre grids) or step (trapezoid grids), Hz. ``None``: unknown.
+    rule : {"gauss-legendre", "trapezoid"} or None
+        Quadrature rule; ``None``: unknown (e.g. a grid assembled by hand).
+    order : int or None
+        Gauss-Legendre nodes per panel.
     """
 
     f_hz: np.ndarray
     weights: np.ndarray
     band_hz: tuple[float, float] | None = None
     panel_hz: float | None = None
+    rule: str | None = None
+    order: int | None = None
 
     def covers(self, f_lo: float, f_hi: float) -> bool:
         """Whether the grid's band (its panel edges, not its nodes) contains [f_lo, f_hi] Hz."""
@@ -58,6 +69,45 @@ class FrequencyGrid:
     def integrate(self, values: np.ndarray, axis: int = -1) -> np.ndarray:
         """Integral over frequency of ``values`` sampled on the grid (along ``axis``)."""
         return np.tensordot(np.moveaxis(values, axis, -1), self.weights, axes=(-1, 0))
+
+    def oscillation_limit(self, rtol: float) -> float:
+        """Periods of ``exp(j 2 pi f T)`` per panel this grid's rule integrates to ``rtol``
+        (:func:`oscillation_limit`); ``inf`` when the rule is unknown."""
+        if self.rule is None:
+            return math.inf
+        return oscillation_limit(rtol, self.rule, self.order)
+
+
+def oscillation_limit(rtol: float, rule: str = "gauss-legendre", order: int | None = 8) -> float:
+    """Largest ``panel_hz * T`` (periods of ``exp(j 2 pi f T)`` per panel, dimensionless) that a
+    quadrature rule integrates to a relative error below ``rtol``.
+
+    From the rules' error bounds for ``exp(j a x)``: Gauss-Legendre with n nodes on [-1, 1],
+    ``2^(2n+1) (n!)^4 / ((2n+1) ((2n)!)^3) a^(2n)`` relative to the panel's length 2, with
+    ``a = pi panel_hz T``; the composite trapezoid rule with step h, ``(2 pi T h)^2 / 12``.
+    Bounds, hence conservative (about 50-100x for order 8, benchmarks/README.md). At
+    rtol = 1e-6: 1.78 periods for order 8, 1.03 for order 6, 0.41 for order 4, 0.04 for order 2,
+    5.5e-4 for a trapezoid step.
+
+    Parameters
+    ----------
+    rtol : float
+        Relative error, 0 < rtol < 1.
+    rule : {"gauss-legendre", "trapezoid"}
+    order : int
+        Gauss-Legendre nodes per panel (ignored for the trapezoid rule).
+    """
+    if not (isinstance(rtol, (int, float)) and 0 < rtol < 1):
+        raise ValueError(f"rtol = {rtol!r}: expected 0 < rtol < 1")
+    if rule == "trapezoid":
+        return math.sqrt(12 * rtol) / (2 * math.pi)
+    if rule != "gauss-legendre":
+        raise ValueError(f"rule = {rule!r}: expected one of {RULES}")
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
+        raise ValueError(f"order = {order!r}: expected an integer >= 1 (Gauss-Legendre nodes per panel)")
+    n = int(order)
+    log_c = (2 * n + 1) * math.log(2) + 4 * math.lgamma(n + 1) - math.log(2 * n + 1) - 3 * math.lgamma(2 * n + 1)
+    return math.exp((math.log(2 * rtol) - log_c) / (2 * n)) / math.pi
 
 
 def _check_band(f_min: float, f_max: float) -> None:
@@ -73,7 +123,7 @@ def uniform_grid(f_min: float, f_max: float, n_points: int) -> FrequencyGrid:
     f = np.linspace(f_min, f_max, n_points)
     w = np.full(n_points, (f_max - f_min) / (n_points - 1))
     w[[0, -1]] *= 0.5
-    return FrequencyGrid(f, w, (float(f_min), float(f_max)), float(f[1] - f[0]))
+    return FrequencyGrid(f, w, (float(f_min), float(f_max)), float(f[1] - f[0]), "trapezoid")
 
 
 def peak_grid(
@@ -100,9 +150,9 @@ def peak_grid(
         ``f_k +- gamma_k * 2**j`` (``gamma_k = zeta_k f_k`` the half-power half-width, Hz,
         ``j = -2 .. refine``).
     max_panel_hz : float
-        Largest panel width, Hz. 0.5 Hz keeps >= 2.5 panels per period of the wheelbase-delay
-        oscillations ``exp(-j 2 pi f dx / v)`` down to v/dx = 1.25 Hz (25 m/s over 20 m);
-        :func:`railride.ride.ride_grid` derives it from the slowest speed of a sweep.
+        Largest panel width, Hz. The wheelset-delay oscillations ``exp(-j 2 pi f dx / v)``
+        need panels below :meth:`FrequencyGrid.oscillation_limit` periods;
+        :func:`railride.ride.ride_grid` derives the width from the slowest speed of a sweep.
     relative_panel : float
         Largest panel width relative to its frequency (log-like spacing at low frequency).
     order : int
@@ -120,8 +170,17 @@ def peak_grid(
     FrequencyGrid
     """
     _check_band(f_min, f_max)
-    if not (max_panel_hz > 0 and relative_panel > 0 and order >= 1):
-        raise ValueError("max_panel_hz, relative_panel and order must be > 0")
+    for name, value in (("max_panel_hz", max_panel_hz), ("relative_panel", relative_panel)):
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} = {value!r}: expected a number > 0")
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
+        raise ValueError(f"order = {order!r}: expected an integer >= 1 (Gauss-Legendre nodes per panel)")
+    n_estimate = order * (f_max - f_min) / max_panel_hz
+    if n_estimate > MAX_NODES:
+        raise ValueError(
+            f"max_panel_hz = {max_panel_hz!r}: gives about {n_estimate:.3g} nodes on ({f_min:g}, {f_max:g}) Hz "
+            f"with order {order}, more than {MAX_NODES:,}; use wider panels or a narrower band"
+        )
     edges = [f_min]
     f = f_min
     while f < f_max:
@@ -150,4 +209,5 @@ def peak_grid(
     mid = 0.5 * (e[1:] + e[:-1])
     nodes = (mid[:, None] + half[:, None] * x[None, :]).ravel()
     weights = (half[:, None] * w[None, :]).ravel()
-    return FrequencyGrid(nodes, weights, (float(f_min), float(f_max)), float(np.max(np.diff(e))))
+    return FrequencyGrid(nodes, weights, (float(f_min), float(f_max)), float(np.max(np.diff(e))),
+                         "gauss-legendre", int(order))

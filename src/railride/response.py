@@ -23,6 +23,7 @@ with precomputed arrays (:func:`band_integrals_by_coherence`, all coherence mode
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,11 +34,12 @@ from .grid import FrequencyGrid
 from .model import Model
 
 __all__ = [
-    "MAX_PANEL_PERIODS",
+    "DELAY_RTOL",
     "WheelTransfer",
     "averaging_frequencies",
     "band_integrals",
     "band_integrals_by_coherence",
+    "check_delay_resolution",
     "find_anti_peaks",
     "output_psd",
     "output_psd_double_sum",
@@ -46,11 +48,11 @@ __all__ = [
 
 _QUANTITY_DERIVATIVE = {"displacement": 0, "velocity": 1, "acceleration": 2}
 
-#: Widest quadrature panel allowed, in periods of the fastest wheelset-delay oscillation
-#: ``exp(j 2 pi f dx_max / v)`` (period ``v / dx_max`` Hz). At half a period an order-8 Gauss
-#: panel integrates the oscillation to ~1e-10 (benchmarks/README.md: the ride indices agree
-#: with a 2^20-point reference to ~1e-11 at 25 m/s on 0.5 Hz panels, 0.4 period).
-MAX_PANEL_PERIODS = 0.5
+#: Relative error allowed by the quadrature rule's *bound* for the fastest wheelset-delay
+#: oscillation ``exp(j 2 pi f dx_max / v)`` (:meth:`railride.grid.FrequencyGrid.oscillation_limit`).
+#: The bound is conservative: order-8 panels at 1.25 periods (bound 4e-9) give 7e-11 on the
+#: ride index; at 1e-6 the default 0.5 Hz order-8 panels serve down to 5.6 m/s over 20 m.
+DELAY_RTOL = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,6 +62,7 @@ class WheelTransfer:
     Attributes
     ----------
     f_hz : ndarray (Nf,)
+        Frequencies, Hz.
     names : tuple of str
         Output names (e.g. floor points).
     common : ndarray complex (Nf, n_out, Nw)
@@ -181,18 +184,20 @@ def _grouped_pair_products(g: np.ndarray, x_m: np.ndarray):
     return diag, groups
 
 
-def _integer_multiples(dist: np.ndarray, rtol: float = 1e-9, max_multiple: int = 64):
-    """``(base, k)`` with ``dist = k * base`` (k nonzero integers) if such a base exists among
-    ``min|dist| / m`` for m = 1..8, else ``None``. The phases ``e^{j w dx / v}`` are then
-    powers of the single ``e^{j w base / v}`` (products instead of sines and cosines)."""
+def _integer_multiples(dist: np.ndarray, atol_m: float = 1e-12, max_multiple: int = 64):
+    """``(base, k)`` with ``dist = k * base`` to ``atol_m`` metres (k nonzero integers) if such a
+    base exists among ``min|dist| / m`` for m = 1..8, else ``None``. The phases
+    ``e^{j w dx / v}`` are then powers of the single ``e^{j w base / v}`` (products instead of
+    sines and cosines). The tolerance is absolute and tiny so that a nearly commensurate
+    geometry keeps its exact phases (an error of 1e-9 dx costs 1e-9 at 8 m/s)."""
     d = np.abs(dist)
     if d.size == 0 or np.any(d == 0):
         return None
     for m in range(1, 9):
         base = d.min() / m
-        k = d / base
-        if np.all(np.abs(k - np.round(k)) <= rtol * k) and np.round(k).max() <= max_multiple:
-            return base, (np.round(k) * np.sign(dist)).astype(int)
+        k = np.round(d / base)
+        if np.all(np.abs(d - k * base) <= atol_m * np.maximum(1.0, d)) and k.max() <= max_multiple:
+            return base, (k * np.sign(dist)).astype(int)
     return None
 
 
@@ -233,14 +238,60 @@ def _phases(w: np.ndarray, v: np.ndarray, dist: np.ndarray, plan) -> np.ndarray:
     return out
 
 
-def _check_coherences(coherences) -> tuple[str, ...]:
-    names = (coherences,) if isinstance(coherences, str) else tuple(coherences)
+def _check_coherences(coherences, label: str = "coherences") -> tuple[str, ...]:
+    if isinstance(coherences, str):
+        names: tuple = (coherences,)
+    else:
+        try:
+            names = tuple(coherences)
+        except TypeError:
+            raise ValueError(f"{label} = {coherences!r}: expected a name or a sequence of names "
+                             f"from {trk.COHERENCE_MODELS}") from None
     if not names:
-        raise ValueError(f"coherences = {coherences!r}: expected at least one of {trk.COHERENCE_MODELS}")
+        raise ValueError(f"{label} = {coherences!r}: expected at least one of {trk.COHERENCE_MODELS}")
     for name in names:
         if name not in trk.COMPONENT_MIX:
-            raise ValueError(f"coherence = {name!r}: expected one of {trk.COHERENCE_MODELS}")
+            raise ValueError(f"{label}: {name!r} is not a coherence model; expected one of {trk.COHERENCE_MODELS}")
     return tuple(dict.fromkeys(names))
+
+
+def _positive_number(value, name: str, unit: str) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        x = math.nan
+    if not (math.isfinite(x) and x > 0):
+        raise ValueError(f"{name} = {value!r}: expected a number 0 < {name} < inf ({unit})")
+    return x
+
+
+def check_delay_resolution(grid: FrequencyGrid, span_m: float, v_min_m_s: float,
+                           delay_rtol: float = DELAY_RTOL) -> None:
+    """Raise ``ValueError`` if ``grid`` cannot integrate the wheelset-delay oscillation
+    ``exp(j 2 pi f span / v)`` at speeds down to ``v_min_m_s`` to ``delay_rtol``.
+
+    Parameters
+    ----------
+    grid : FrequencyGrid
+        With its widest panel and rule (grids of unknown rule are not checked).
+    span_m : float
+        Largest wheelset distance, m.
+    v_min_m_s : float
+        Slowest speed, m/s.
+    delay_rtol : float
+        Relative error allowed by the rule's bound (:data:`DELAY_RTOL`).
+    """
+    if grid.panel_hz is None or span_m <= 0:
+        return
+    limit = grid.oscillation_limit(delay_rtol)
+    v_ok = grid.panel_hz * span_m / limit
+    if v_min_m_s < v_ok * (1 - 1e-9):
+        raise ValueError(
+            f"speeds_m_s = {v_min_m_s!r}: below {v_ok:.4g} m/s, the slowest speed this grid resolves: its "
+            f"widest panel, {grid.panel_hz:.4g} Hz of {grid.rule} order {grid.order}, integrates at most "
+            f"{limit:.3g} periods of exp(j 2 pi f dx / v) to {delay_rtol:g} for the {span_m:g} m wheelset span; "
+            f"build the grid with railride.ride.ride_grid(..., v_min_m_s={v_min_m_s!r})"
+        )
 
 
 def band_integrals_by_coherence(
@@ -250,7 +301,8 @@ def band_integrals_by_coherence(
     speeds_m_s,
     coherences=trk.COHERENCE_MODELS,
     weight: np.ndarray | None = None,
-    max_block_mib: float = 4.0,
+    max_block_mib: float = 8.0,
+    delay_rtol: float = DELAY_RTOL,
 ) -> dict[str, np.ndarray]:
     """Integrals ``int |W(f)|^2 S_y(f; v) df`` for many speeds and coherence models at once.
 
@@ -263,12 +315,15 @@ def band_integrals_by_coherence(
     Parameters
     ----------
     wt : WheelTransfer
-        Evaluated on ``grid.f_hz``.
+        Speed-independent transfer functions of the outputs from each wheelset (output unit
+        per metre of rail input), evaluated on ``grid.f_hz``.
     grid : FrequencyGrid
-        Frequencies and quadrature weights (Hz).
+        Frequencies and quadrature weights (Hz); its rule and widest panel are checked against
+        the slowest speed (:func:`check_delay_resolution`).
     spectrum : TrackSpectrum
+        Vertical and cross-level irregularity PSDs, m^2/(cycle/m).
     speeds_m_s : array_like (Nv,)
-        Speeds, m/s (> 0).
+        Speeds, m/s (> 0), in any order.
     coherences : str or sequence of str
         Rail coherence models ("correlated", "uncorrelated", "partial").
     weight : ndarray (Nf,), optional
@@ -276,8 +331,10 @@ def band_integrals_by_coherence(
         dimensionless, >= 0.
     max_block_mib : float
         Working memory per block of speeds, MiB (> 0): speeds are processed in blocks so that
-        memory stays bounded for any number of speeds (at least one speed per block). A few
-        MiB keep a block in cache; larger blocks are slower, not faster.
+        memory stays bounded for any number of speeds (at least one speed per block). Blocks
+        of 4-16 MiB were fastest here; 64 MiB is ~30 % slower (benchmarks/README.md).
+    delay_rtol : float
+        Relative error bound allowed for the wheelset-delay oscillations (:data:`DELAY_RTOL`).
 
     Returns
     -------
@@ -287,35 +344,30 @@ def band_integrals_by_coherence(
     Raises
     ------
     ValueError
-        For bad inputs, and when the grid's widest panel (``grid.panel_hz``) exceeds
-        :data:`MAX_PANEL_PERIODS` periods of the delay oscillation at the slowest speed (the
-        quadrature would be wrong): build the grid with ``ride_grid(..., v_min_m_s=...)``.
+        For bad inputs, and when the grid's rule cannot integrate the wheelset-delay
+        oscillation at the slowest speed to ``delay_rtol`` (:func:`check_delay_resolution`):
+        build the grid with ``ride_grid(..., v_min_m_s=...)``.
     """
-    if not np.array_equal(wt.f_hz, grid.f_hz):
-        raise ValueError("grid: the WheelTransfer must be evaluated on grid.f_hz")
+    if wt.f_hz.shape != grid.f_hz.shape or not np.array_equal(wt.f_hz, grid.f_hz):
+        raise ValueError(f"grid: {grid.size} frequencies ({grid.f_hz[0]:g}-{grid.f_hz[-1]:g} Hz) differ from the "
+                         f"WheelTransfer's {wt.f_hz.size}; evaluate it on grid.f_hz")
     names = _check_coherences(coherences)
     speeds = trk._positive_speeds(np.atleast_1d(speeds_m_s))
-    if not (np.isfinite(max_block_mib) and max_block_mib > 0):
-        raise ValueError(f"max_block_mib = {max_block_mib!r}: expected 0 < max_block_mib < inf (MiB)")
+    max_block_mib = _positive_number(max_block_mib, "max_block_mib", "MiB")
+    delay_rtol = _positive_number(delay_rtol, "delay_rtol", "-")
     nf, n_out = wt.common.shape[:2]
     q = np.asarray(grid.weights, dtype=float)
     if weight is not None:
         wgt = np.asarray(weight, dtype=float)
-        if wgt.shape != (nf,) or not np.all(np.isfinite(wgt)) or np.any(wgt < 0):
-            raise ValueError(f"weight: expected {nf} finite values >= 0 (shape {wgt.shape} given)")
+        if wgt.shape != (nf,):
+            raise ValueError(f"weight has shape {wgt.shape}: expected ({nf},), one value per grid frequency")
+        bad = ~np.isfinite(wgt) | (wgt < 0)
+        if np.any(bad):
+            i = int(np.flatnonzero(bad)[0])
+            raise ValueError(f"weight[{i}] = {wgt[i]!r} at {grid.f_hz[i]:g} Hz: expected a finite value >= 0")
         q = q * wgt
     x = np.asarray(wt.wheel_x_m, dtype=float)
-    span = float(x.max() - x.min())
-    if grid.panel_hz is not None and span > 0:
-        v_ok = grid.panel_hz * span / MAX_PANEL_PERIODS
-        v_min = float(speeds.min())
-        if v_min < v_ok * (1 - 1e-9):
-            raise ValueError(
-                f"speeds_m_s = {v_min!r}: below {v_ok:.4g} m/s, the slowest speed this grid resolves "
-                f"(widest panel {grid.panel_hz:.4g} Hz against the {span:g} m wheelset span: at most "
-                f"{MAX_PANEL_PERIODS} period of exp(j 2 pi f dx / v) per panel); build the grid with "
-                f"railride.ride.ride_grid(..., v_min_m_s={v_min!r})"
-            )
+    check_delay_resolution(grid, float(x.max() - x.min()), float(speeds.min()), delay_rtol)
     diags, groups = zip(*(_grouped_pair_products(g, x) for g in (wt.common, wt.diff)))
     dist = np.array(sorted(set(groups[0]) | set(groups[1])))
     # right-hand sides with q folded in, columns (part, output):
@@ -333,8 +385,9 @@ def band_integrals_by_coherence(
     rhs_pair = rhs_pair.reshape(dist.size * nf * 2, 2 * n_out)
     plan = _integer_multiples(dist)
     w = omega(wt.f_hz)
-    # working floats per speed: phases 2 D Nf, spectra-times-phases 2 x 2 D Nf, spectra 2 Nf
-    per_speed = (6 * dist.size + 4) * nf * 8
+    # working floats per speed: phases 2 D Nf, spectra times phases 4 D Nf, spectra 2 Nf and
+    # repeated 4 Nf, n and the spectra's temporaries ~6 Nf, theta, e1, two powers 7 Nf
+    per_speed = (6 * dist.size + 19) * nf * 8
     chunk = max(1, int(max_block_mib * 2**20 // per_speed))
     out = {name: np.empty((speeds.size, n_out)) for name in names}
     for start in range(0, speeds.size, chunk):
@@ -362,16 +415,37 @@ def band_integrals(
     speeds_m_s,
     coherence: str = "partial",
     weight: np.ndarray | None = None,
-    max_block_mib: float = 4.0,
+    max_block_mib: float = 8.0,
 ) -> np.ndarray:
     """Integrals ``int |W(f)|^2 S_y(f; v) df`` for many speeds at once, shape (Nv, n_out).
 
-    One coherence model of :func:`band_integrals_by_coherence` (same parameters, ``coherence``
-    one of "correlated", "uncorrelated", "partial"). Returns mean-square values in
-    (output unit)^2.
+    One coherence model of :func:`band_integrals_by_coherence`.
+
+    Parameters
+    ----------
+    wt : WheelTransfer
+        Transfer functions of the outputs from each wheelset, evaluated on ``grid.f_hz``.
+    grid : FrequencyGrid
+        Frequencies and quadrature weights, Hz.
+    spectrum : TrackSpectrum
+        Vertical and cross-level irregularity PSDs, m^2/(cycle/m).
+    speeds_m_s : array_like (Nv,)
+        Speeds, m/s (> 0).
+    coherence : {"correlated", "uncorrelated", "partial"}
+        Rail coherence model.
+    weight : ndarray (Nf,), optional
+        Squared weighting magnitude and/or band indicator on the grid, dimensionless, >= 0.
+    max_block_mib : float
+        Working memory per block of speeds, MiB.
+
+    Returns
+    -------
+    ndarray (Nv, n_out)
+        Mean-square values in (output unit)^2.
     """
     if not isinstance(coherence, str):
         raise ValueError(f"coherence = {coherence!r}: expected one name (band_integrals_by_coherence takes several)")
+    _check_coherences(coherence, "coherence")
     return band_integrals_by_coherence(wt, grid, spectrum, speeds_m_s, coherence, weight, max_block_mib)[coherence]
 
 

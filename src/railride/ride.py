@@ -25,9 +25,9 @@ import pandas as pd
 
 from . import comfort
 from .frf import PoleResidue
-from .grid import FrequencyGrid, peak_grid
+from .grid import MAX_NODES, FrequencyGrid, oscillation_limit, peak_grid
 from .model import Model
-from .response import MAX_PANEL_PERIODS, band_integrals_by_coherence, wheel_transfer
+from .response import DELAY_RTOL, band_integrals_by_coherence, wheel_transfer
 from .track import TrackSpectrum
 
 __all__ = [
@@ -105,6 +105,7 @@ def ride_grid(
     f_min: float = 0.1,
     f_max: float = 100.0,
     v_min_m_s: float | None = None,
+    delay_rtol: float = DELAY_RTOL,
     **kw,
 ) -> FrequencyGrid:
     """Peak-resolving grid for ride indices.
@@ -115,23 +116,39 @@ def ride_grid(
     Parameters
     ----------
     model : Model
+        The vehicle model whose poles refine the grid and whose wheelset span sets the delays.
     f_min, f_max : float
         Band, Hz (must cover the ride-index definitions' bands: 0.1-100 Hz does).
     v_min_m_s : float, optional
         Slowest speed the grid will serve, m/s (> 0). The widest panel is then at most
-        ``MAX_PANEL_PERIODS * v_min / dx_max`` Hz (:data:`railride.response.MAX_PANEL_PERIODS`,
-        dx_max the largest wheelset distance); without it, ``max_panel_hz`` (default 0.5 Hz,
-        enough down to 20 m/s for the 20 m of the series-100 car) decides.
+        ``oscillation_limit(delay_rtol, order) * v_min / dx_max`` Hz
+        (:func:`railride.grid.oscillation_limit`, dx_max the largest wheelset distance, m);
+        without it, ``max_panel_hz`` (default 0.5 Hz) decides, which with order 8 serves
+        speeds down to 5.6 m/s for the 20 m of the series-100 car.
+    delay_rtol : float
+        Relative error bound for the delay oscillations (:data:`railride.response.DELAY_RTOL`).
     **kw
         Options of :func:`railride.grid.peak_grid` (``order``, ``max_panel_hz``, ...).
     """
     edges = sorted({b for d in DEFINITIONS.values() for b in d.band_hz})
     if v_min_m_s is not None:
-        if not (np.isfinite(v_min_m_s) and v_min_m_s > 0):
-            raise ValueError(f"v_min_m_s = {v_min_m_s!r}: expected 0 < v_min_m_s < inf (m/s)")
+        try:
+            v_min = float(v_min_m_s)
+        except (TypeError, ValueError):
+            v_min = np.nan
+        if not (np.isfinite(v_min) and v_min > 0):
+            raise ValueError(f"v_min_m_s = {v_min_m_s!r}: expected a number 0 < v_min_m_s < inf (m/s)")
         x = np.asarray(model.vehicle.wheelset_x, dtype=float)
-        limit = MAX_PANEL_PERIODS * v_min_m_s / float(x.max() - x.min())
+        periods = oscillation_limit(delay_rtol, "gauss-legendre", kw.get("order", 8))
+        limit = periods * v_min / float(x.max() - x.min())
         kw["max_panel_hz"] = min(kw.get("max_panel_hz", 0.5), limit)
+        n_estimate = kw.get("order", 8) * (f_max - f_min) / kw["max_panel_hz"]
+        if n_estimate > MAX_NODES:
+            raise ValueError(
+                f"v_min_m_s = {v_min_m_s!r}: the wheelset delays at this speed need panels of {limit:.3g} Hz, "
+                f"about {n_estimate:.3g} frequencies on ({f_min:g}, {f_max:g}) Hz, more than {MAX_NODES:,}; "
+                f"a frequency-domain sweep this slow wants a narrower band"
+            )
     return peak_grid(f_min, f_max, PoleResidue.from_model(model).poles, breakpoints=edges, **kw)
 
 
@@ -150,11 +167,14 @@ def ride_sweep(
     Parameters
     ----------
     model : Model
+        The vehicle model (rigid or flexible car body).
     grid : FrequencyGrid
         Must cover the definition's band and resolve the slowest speed: use
         ``ride_grid(model, v_min_m_s=min(speeds_m_s))``.
     points : dict of str to FloorPoint
+        Named floor points (x, y in m, :func:`railride.parameters.load_points`).
     spectrum : TrackSpectrum
+        Vertical and cross-level irregularity PSDs, m^2/(cycle/m).
     speeds_m_s : array_like
         Speeds, m/s (> 0).
     coherence : str or sequence of str
