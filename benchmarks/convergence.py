@@ -77,7 +77,7 @@ def refused(grid: FrequencyGrid, v: float) -> bool:
 
 def grid_ms(grid: FrequencyGrid, definition: str, v: float, method: str = "pole-residue") -> np.ndarray:
     wt = wheel_transfer(MODEL, grid.f_hz, OUTS, method=method)
-    unchecked = replace(grid, panel_hz=None)  # report refused grids' errors too
+    unchecked = replace(grid, rule=None)  # report refused grids' errors too
     return band_integrals(wt, unchecked, SPEC, [v], COHERENCE, weight=ride_index_weight(definition, grid.f_hz))[0]
 
 

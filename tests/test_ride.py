@@ -82,7 +82,7 @@ def test_slow_speed_needs_and_gets_a_finer_grid(flexible):
     w = ride_index_weight("band_ms_4_20", default.f_hz)
     with pytest.raises(ValueError, match="speeds_m_s = 3.0: below 5.624 m/s"):
         band_integrals(wt, default, SPEC, [v, 30.0], weight=w)
-    unchecked = band_integrals(wt, replace(default, panel_hz=None), SPEC, [v], weight=w)
+    unchecked = band_integrals(wt, replace(default, rule=None), SPEC, [v], weight=w)
     assert abs(unchecked[0, 0] / ref[0, 0] - 1) > 1e-5
     g = ride_grid(flexible, v_min_m_s=v)
     wt = wheel_transfer(flexible, g.f_hz, rows)
@@ -99,3 +99,19 @@ def test_ride_sweep_rejects_a_grid_that_misses_the_band(flexible, points):
     with pytest.raises(ValueError, match="ride index definition = 'rms'"):
         ride_sweep(flexible, g, points, SPEC, [50.0], "partial", "rms")
     assert DEFINITIONS["wb_rms"].band_hz == (0.4, 100.0)
+
+
+def test_ride_sweep_refuses_band_limits_inside_panels(flexible, points):
+    # Oracle: benchmarks/README.md, a weight jumping inside a Gauss panel costs up to 2e-3 on the
+    # 4-20 Hz index; ride_sweep refuses such a grid, and accepts it once 4 and 20 Hz are edges.
+    from railride.frf import PoleResidue
+    from railride.grid import peak_grid
+
+    poles = PoleResidue.from_model(flexible).poles
+    g = peak_grid(0.1, 100.0, poles)
+    assert not g.has_edge(4.0) and g.has_edge(0.1) and g.has_edge(150.0)
+    with pytest.raises(ValueError, match="band limit 4 Hz of 'band_rms_4_20' is not a panel edge"):
+        ride_sweep(flexible, g, points, SPEC, [50.0], "partial", "band_rms_4_20")
+    ok = peak_grid(0.1, 100.0, poles, breakpoints=[4.0, 20.0])
+    assert ok.has_edge(4.0) and ok.has_edge(20.0)
+    assert len(ride_sweep(flexible, ok, points, SPEC, [50.0], "partial", "band_rms_4_20")) == len(points)

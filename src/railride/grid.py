@@ -42,10 +42,12 @@ class FrequencyGrid:
         Quadrature weights, Hz.
     band_hz : (float, float) or None
         Integration band, Hz (the outer panel edges, not the nodes).
-    panel_hz : float or None
-        Widest panel (Gauss-Legendre grids) or step (trapezoid grids), Hz. ``None``: unknown.
+    edges_hz : ndarray or None
+        Panel edges, Hz (Gauss-Legendre grids), or the nodes (trapezoid grids): where an
+        integrand may jump (band limits). ``None``: unknown.
     rule : {"gauss-legendre", "trapezoid"} or None
-        Quadrature rule; ``None``: unknown (e.g. a grid assembled by hand).
+        Quadrature rule; ``None``: unknown (e.g. a grid assembled by hand). Grids of unknown
+        rule are not checked for delay resolution or band edges.
     order : int or None
         Gauss-Legendre nodes per panel.
     """
@@ -53,9 +55,26 @@ class FrequencyGrid:
     f_hz: np.ndarray
     weights: np.ndarray
     band_hz: tuple[float, float] | None = None
-    panel_hz: float | None = None
+    edges_hz: np.ndarray | None = None
     rule: str | None = None
     order: int | None = None
+
+    @property
+    def panel_hz(self) -> float | None:
+        """Widest panel (Gauss-Legendre) or step (trapezoid), Hz; ``None`` if unknown."""
+        if self.edges_hz is None or self.rule is None or len(self.edges_hz) < 2:
+            return None
+        return float(np.max(np.diff(self.edges_hz)))
+
+    def has_edge(self, f_hz: float, rtol: float = 1e-12) -> bool:
+        """Whether ``f_hz`` (Hz) is a panel edge, or outside the band (where nothing is
+        integrated); ``True`` when the edges are unknown."""
+        if self.edges_hz is None or self.rule is None:
+            return True
+        lo, hi = self.band_hz if self.band_hz is not None else (self.edges_hz[0], self.edges_hz[-1])
+        if not lo < f_hz < hi:
+            return True
+        return bool(np.any(np.abs(self.edges_hz - f_hz) <= rtol * max(abs(f_hz), 1.0)))
 
     def covers(self, f_lo: float, f_hi: float) -> bool:
         """Whether the grid's band (its panel edges, not its nodes) contains [f_lo, f_hi] Hz."""
@@ -123,7 +142,7 @@ def uniform_grid(f_min: float, f_max: float, n_points: int) -> FrequencyGrid:
     f = np.linspace(f_min, f_max, n_points)
     w = np.full(n_points, (f_max - f_min) / (n_points - 1))
     w[[0, -1]] *= 0.5
-    return FrequencyGrid(f, w, (float(f_min), float(f_max)), float(f[1] - f[0]), "trapezoid")
+    return FrequencyGrid(f, w, (float(f_min), float(f_max)), f, "trapezoid")
 
 
 def peak_grid(
@@ -209,5 +228,4 @@ def peak_grid(
     mid = 0.5 * (e[1:] + e[:-1])
     nodes = (mid[:, None] + half[:, None] * x[None, :]).ravel()
     weights = (half[:, None] * w[None, :]).ravel()
-    return FrequencyGrid(nodes, weights, (float(f_min), float(f_max)), float(np.max(np.diff(e))),
-                         "gauss-legendre", int(order))
+    return FrequencyGrid(nodes, weights, (float(f_min), float(f_max)), e, "gauss-legendre", int(order))

@@ -195,6 +195,12 @@ def ride_sweep(
         raise ValueError(
             f"grid band = {grid.band_hz} Hz: must cover the band {d.band_hz} Hz of {definition!r} (use ride_grid)"
         )
+    for limit in d.band_hz:  # a jump of the weight inside a panel costs ~1e-3 (benchmarks/README.md)
+        if not grid.has_edge(limit):
+            raise ValueError(
+                f"grid: the band limit {limit:g} Hz of {definition!r} is not a panel edge, so the quadrature "
+                f"integrates a jump; build the grid with ride_grid or peak_grid(..., breakpoints=[{limit:g}])"
+            )
     kw = {} if parts is None else {"parts": parts}
     outputs = {name: model.body_vector(p.x_m, p.y_m, **kw) for name, p in points.items()}
     wt = wheel_transfer(model, grid.f_hz, outputs)
