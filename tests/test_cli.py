@@ -114,3 +114,18 @@ def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible):
     wt = wheel_transfer(flexible, g.f_hz, {"E": flexible.body_vector(24.5, 0.0)})
     ref = np.sqrt(g.integrate(output_psd(wt, track.fra_class(6), 3.0, "partial")[:, 0]))
     assert printed == pytest.approx(ref, rel=1e-5)
+
+
+def test_set_overrides_a_parameter(capsys, vehicle):
+    # Oracle: the modes of a model built from the changed vehicle directly.
+    from railride.model import build_model
+    from railride.parameters import with_overrides
+
+    assert main(["modes", "--vehicle", str(VEHICLE_CSV), "--set", "bending1.f_hz=9.22", "--set", "ks = 1.5e6",
+                 "--csv", "/dev/null"]) == 0
+    text = capsys.readouterr().out
+    expected = modes(build_model(with_overrides(vehicle, {"bending1.f_hz": 9.22, "ks": 1.5e6})))
+    row = expected[expected.name == "car-body 1st bending"].iloc[0]
+    assert f"{row.f_undamped_hz:9.3f}" in text
+    assert main(["modes", "--vehicle", str(VEHICLE_CSV), "--set", "ks"]) == 2
+    assert "--set 'ks': expected NAME=VALUE" in capsys.readouterr().err

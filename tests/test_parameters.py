@@ -150,3 +150,23 @@ def test_vehicle_in_code_is_validated(vehicle):
 
 def test_points_file_loads():
     assert len(load_points(POINTS_CSV)) == 6
+
+
+def test_overrides_change_parameters_and_modes(vehicle):
+    # Oracle: the same change made with dataclasses.replace; bad keys and values are named.
+    from dataclasses import replace
+
+    from railride.parameters import ParameterError, with_overrides
+
+    v = with_overrides(vehicle, {"ks": 1.5e6, "bending1.f_hz": "9.22", "torsion1.zeta": 0.02})
+    assert v.ks == 1.5e6 and v.mc == vehicle.mc
+    got = {(m.kind, m.order): (m.f_hz, m.zeta) for m in v.modes}
+    assert got[("bending", 1)] == (9.22, vehicle.modes_of("bending")[0].zeta)
+    assert got[("torsion", 1)][1] == 0.02
+    assert got[("bending", 2)] == (vehicle.modes_of("bending")[1].f_hz, vehicle.modes_of("bending")[1].zeta)
+    assert replace(vehicle, ks=1.5e6).ks == v.ks
+    for bad, match in [({"kz": 1.0}, "override 'kz'"), ({"ks": "soft"}, "override 'ks' = 'soft': expected a number"),
+                       ({"bending3.f_hz": 20.0}, "override 'bending3.f_hz'"), ({"ks": -1.0}, "parameter 'ks'"),
+                       ({"bending1.zeta": 1.5}, "'zeta'")]:
+        with pytest.raises(ParameterError, match=match):
+            with_overrides(vehicle, bad)

@@ -42,12 +42,25 @@ def _model_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rigid", action="store_true", help="rigid car body (no flexible modes)")
     parser.add_argument("--n-bending", type=int, help="number of bending modes (default: all listed)")
     parser.add_argument("--n-torsion", type=int, help="number of torsion modes (default: all listed)")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="change a parameter for this run, SI units (repeatable): a vehicle symbol, "
+                             "e.g. ks=1.5e6, or a mode field, e.g. bending1.f_hz=9.22")
 
 
 def _build(args):
     from .model import build_model
 
+    from .parameters import with_overrides
+
     vehicle = load_vehicle(args.vehicle, args.modes)
+    if args.set:
+        overrides = {}
+        for item in args.set:
+            name, sep, value = item.partition("=")
+            if not sep or not name.strip():
+                raise ValueError(f"--set {item!r}: expected NAME=VALUE, e.g. ks=1.5e6 or bending1.f_hz=9.22")
+            overrides[name.strip()] = value.strip()
+        vehicle = with_overrides(vehicle, overrides)
     if args.rigid:
         return build_model(vehicle, 0, 0)
     return build_model(vehicle, args.n_bending, args.n_torsion)

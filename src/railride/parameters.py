@@ -37,6 +37,7 @@ __all__ = [
     "Vehicle",
     "load_points",
     "load_vehicle",
+    "with_overrides",
 ]
 
 
@@ -222,6 +223,48 @@ class Vehicle:
     def with_(self, **changes) -> "Vehicle":
         """A copy with some parameters changed (validated again)."""
         return replace(self, **changes)
+
+
+def with_overrides(vehicle: Vehicle, overrides: dict[str, float]) -> Vehicle:
+    """A copy of ``vehicle`` with parameters changed, validated like a file (design studies).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    overrides : dict of str to float
+        Keys are symbols of :data:`PARAMETER_SPEC` (value in its SI unit, e.g. ``"ks": 1.5e6``
+        in N/m) or ``"<kind><order>.<field>"`` for a flexible mode, field ``f_hz`` (Hz) or
+        ``zeta`` (-), e.g. ``"bending1.f_hz": 9.22``.
+
+    Raises
+    ------
+    ParameterError
+        Naming the key, its value and what is valid.
+    """
+    source = f"{vehicle.source} with overrides"
+    scalars: dict[str, float] = {}
+    modes = {(m.kind, m.order): m for m in vehicle.modes}
+    for key, raw in overrides.items():
+        try:
+            value = float(raw)
+        except (TypeError, ValueError):
+            raise _fail(source, f"override {key!r}", raw, "a number") from None
+        if key in PARAMETER_SPEC:
+            scalars[key] = value
+            continue
+        name, _, fld = key.partition(".")
+        kind = name.rstrip("0123456789")
+        order = name[len(kind):]
+        if kind in _MODE_KINDS and order.isdigit() and fld in ("f_hz", "zeta"):
+            mode = modes.get((kind, int(order)))
+            if mode is None:
+                raise _fail(source, f"override {key!r}", raw,
+                            f"a mode of the vehicle: {sorted(f'{k}{o}' for k, o in modes)}")
+            modes[kind, int(order)] = replace(mode, **{fld: value})
+            continue
+        raise _fail(source, f"override {key!r}", raw,
+                    f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}")
+    return replace(vehicle, **scalars, modes=tuple(modes.values()), source=source)
 
 
 # ---------------------------------------------------------------------------- loading
