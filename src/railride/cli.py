@@ -218,7 +218,7 @@ def _cmd_sweep(args) -> int:
     for (coh, name), part in table.groupby(["coherence", "point"], sort=False):
         worst = part.loc[part["index"].idxmax()]
         print(f"# {coh} {name}: highest {args.definition} {worst['index']:.4g} {unit} at {worst['v_kmh']:.1f} km/h "
-              f"({len(part)} speeds, grid {grid.size} frequencies)", file=sys.stderr)
+              f"({len(part)} speed{'s' if len(part) != 1 else ''}, grid {grid.size} frequencies)", file=sys.stderr)
     return 0
 
 

@@ -255,7 +255,8 @@ def _check_coherences(coherences, label: str = "coherences") -> tuple[str, ...]:
     return tuple(dict.fromkeys(names))
 
 
-def _positive_number(value, name: str, unit: str) -> float:
+def positive_number(value, name: str, unit: str) -> float:
+    """``float(value)`` if it is a finite number > 0, else ``ValueError`` naming ``name`` and ``unit``."""
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -353,8 +354,8 @@ def band_integrals_by_coherence(
                          f"WheelTransfer's {wt.f_hz.size}; evaluate it on grid.f_hz")
     names = _check_coherences(coherences)
     speeds = trk._positive_speeds(np.atleast_1d(speeds_m_s))
-    max_block_mib = _positive_number(max_block_mib, "max_block_mib", "MiB")
-    delay_rtol = _positive_number(delay_rtol, "delay_rtol", "-")
+    max_block_mib = positive_number(max_block_mib, "max_block_mib", "MiB")
+    delay_rtol = positive_number(delay_rtol, "delay_rtol", "-")
     nf, n_out = wt.common.shape[:2]
     q = np.asarray(grid.weights, dtype=float)
     if weight is not None:

@@ -27,7 +27,7 @@ from . import comfort
 from .frf import PoleResidue
 from .grid import MAX_NODES, FrequencyGrid, oscillation_limit, peak_grid
 from .model import Model
-from .response import DELAY_RTOL, band_integrals_by_coherence, wheel_transfer
+from .response import DELAY_RTOL, band_integrals_by_coherence, positive_number, wheel_transfer
 from .track import TrackSpectrum
 
 __all__ = [
@@ -132,12 +132,7 @@ def ride_grid(
     """
     edges = sorted({b for d in DEFINITIONS.values() for b in d.band_hz})
     if v_min_m_s is not None:
-        try:
-            v_min = float(v_min_m_s)
-        except (TypeError, ValueError):
-            v_min = np.nan
-        if not (np.isfinite(v_min) and v_min > 0):
-            raise ValueError(f"v_min_m_s = {v_min_m_s!r}: expected a number 0 < v_min_m_s < inf (m/s)")
+        v_min = positive_number(v_min_m_s, "v_min_m_s", "m/s")
         x = np.asarray(model.vehicle.wheelset_x, dtype=float)
         periods = oscillation_limit(delay_rtol, "gauss-legendre", kw.get("order", 8))
         limit = periods * v_min / float(x.max() - x.min())
