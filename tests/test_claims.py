@@ -37,3 +37,11 @@ def test_claims_table_is_complete():
     for _, row in CLAIMS.iterrows():
         if row["expected"] != "reproduced":
             assert row["explanation"], row["id"]
+
+
+def test_context_applies_overrides():
+    # Oracle: the values asked for reach the vehicle and the points the claims are computed on.
+    ctx = Context(overrides={"bending1.f_hz": 9.22, "ks": 1.5e6}, point_overrides={"E.x_m": 24.0})
+    assert ctx.vehicle.ks == 1.5e6
+    assert ctx.vehicle.modes_of("bending")[0].f_hz == 9.22
+    assert ctx.points["E"].x_m == 24.0 and Context().points["E"].x_m == 24.5

@@ -170,3 +170,16 @@ def test_overrides_change_parameters_and_modes(vehicle):
                        ({"bending1.zeta": 1.5}, "'zeta'")]:
         with pytest.raises(ParameterError, match=match):
             with_overrides(vehicle, bad)
+
+
+def test_moved_points(vehicle, points):
+    # Oracle: the coordinates asked for; names, fields and positions off the floor are refused.
+    from railride.parameters import ParameterError, moved_points
+
+    moved = moved_points(points, {"E.x_m": 24.0, "F.y_m": 1.2}, vehicle)
+    assert (moved["E"].x_m, moved["E"].y_m) == (24.0, points["E"].y_m)
+    assert moved["F"].y_m == 1.2 and moved["A"] == points["A"] and points["E"].x_m == 24.5
+    for bad, match in [({"Z.x_m": 1.0}, "override 'Z.x_m'"), ({"E.z_m": 1.0}, "override 'E.z_m'"),
+                       ({"E.x_m": 30.0}, "0 <= x <= 24.5 m"), ({"E.x_m": "end"}, "a number in m")]:
+        with pytest.raises(ParameterError, match=match):
+            moved_points(points, bad, vehicle)

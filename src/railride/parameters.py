@@ -37,6 +37,7 @@ __all__ = [
     "Vehicle",
     "load_points",
     "load_vehicle",
+    "moved_points",
     "with_overrides",
 ]
 
@@ -265,6 +266,29 @@ def with_overrides(vehicle: Vehicle, overrides: dict[str, float]) -> Vehicle:
         raise _fail(source, f"override {key!r}", raw,
                     f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}")
     return replace(vehicle, **scalars, modes=tuple(modes.values()), source=source)
+
+
+def moved_points(points: dict[str, FloorPoint], overrides: dict[str, float], vehicle: Vehicle | None = None
+                 ) -> dict[str, FloorPoint]:
+    """A copy of ``points`` with coordinates changed: keys ``"<name>.x_m"`` or ``"<name>.y_m"`` (m).
+
+    With ``vehicle``, x must stay on the floor (0 <= x <= L). Raises :class:`ParameterError`
+    naming the key, its value and what is valid.
+    """
+    out = dict(points)
+    for key, raw in overrides.items():
+        name, _, fld = key.rpartition(".")
+        if name not in out or fld not in ("x_m", "y_m"):
+            raise _fail("points", f"override {key!r}", raw, f"'<name>.x_m' or '<name>.y_m' with name in {sorted(out)}")
+        try:
+            value = float(raw)
+        except (TypeError, ValueError):
+            raise _fail("points", f"override {key!r}", raw, "a number in m") from None
+        if not math.isfinite(value) or (fld == "x_m" and vehicle is not None and not 0.0 <= value <= vehicle.L):
+            upper = f"{vehicle.L:g}" if vehicle is not None else "L"
+            raise _fail("points", f"override {key!r}", raw, f"a finite position in m (x: 0 <= x <= {upper} m)")
+        out[name] = replace(out[name], **{fld: value})
+    return out
 
 
 # ---------------------------------------------------------------------------- loading

@@ -20,7 +20,7 @@ import pandas as pd
 from . import track
 from .figures import speed_grid
 from .model import build_model
-from .parameters import load_points, load_vehicle
+from .parameters import load_points, load_vehicle, moved_points, with_overrides
 from .response import averaging_frequencies, output_psd, wheel_transfer
 from .ride import PAPER_DEFINITION, ride_grid, ride_sweep
 
@@ -47,6 +47,11 @@ class Context:
         (config/config.yaml ``ride.speeds``: 25-110 m/s in 0.25 m/s steps, 341 speeds).
     f_range_hz : (float, float)
         Band of the frequency grids, Hz.
+    overrides : dict
+        Vehicle parameter changes (:func:`railride.parameters.with_overrides`), e.g.
+        ``{"bending1.f_hz": 9.22}``: the claims under a variant, for sensitivity studies.
+    point_overrides : dict
+        Floor-point moves (:func:`railride.parameters.moved_points`), e.g. ``{"E.x_m": 24.0}``.
     """
 
     vehicle_csv: Path = ROOT / "data/vehicles/shinkansen100.csv"
@@ -55,14 +60,17 @@ class Context:
     definition: str = PAPER_DEFINITION
     speeds_m_s: np.ndarray = field(default_factory=lambda: speed_grid(25.0, 110.0, 0.25, [V_WORST]))
     f_range_hz: tuple[float, float] = (0.1, 100.0)
+    overrides: dict = field(default_factory=dict)
+    point_overrides: dict = field(default_factory=dict)
 
     @cached_property
     def vehicle(self):
-        return load_vehicle(self.vehicle_csv)
+        return with_overrides(load_vehicle(self.vehicle_csv), self.overrides) if self.overrides else load_vehicle(
+            self.vehicle_csv)
 
     @cached_property
     def points(self):
-        return load_points(self.points_csv, self.vehicle)
+        return moved_points(load_points(self.points_csv, self.vehicle), self.point_overrides, self.vehicle)
 
     @cached_property
     def spec(self):
@@ -323,7 +331,8 @@ def evaluate_claims(config: dict | None = None, claims_csv: str | Path | None = 
     """Evaluate every claim; ``config`` may set vehicle, points, spectrum, ride_definition, speeds.
 
     Recognised keys (all optional): ``vehicle`` (CSV path), ``points`` (CSV path),
-    ``spectrum`` (name), ``ride_definition`` or ``ride_index``, ``speeds_m_s`` (list of m/s).
+    ``spectrum`` (name), ``ride_definition`` or ``ride_index``, ``speeds_m_s`` (list of m/s),
+    ``overrides`` and ``point_overrides`` (dicts, see :class:`Context`).
     The claims' tolerances were set for the defaults (``fra6``, ``wb_rms``); other choices
     show how each claim moves.
     """
@@ -340,6 +349,9 @@ def evaluate_claims(config: dict | None = None, claims_csv: str | Path | None = 
             kw["definition"] = config[key]
     if "speeds_m_s" in config:
         kw["speeds_m_s"] = np.union1d(np.asarray(config["speeds_m_s"], dtype=float), [V_WORST])
+    for key in ("overrides", "point_overrides"):
+        if key in config:
+            kw[key] = dict(config[key])
     ctx = Context(**kw)
     claims = load_claims(claims_csv or ROOT / "data/targets/claims.csv")
     rows = []
