@@ -97,7 +97,7 @@ def test_sweep_bad_arguments(args, message, capsys):
     assert message in capsys.readouterr().err
 
 
-def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible):
+def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible, tmp_path):
     # Oracle: trapezoid rule on 2^18 + 1 uniform points over 4-20 Hz (step 6.1e-5 Hz; ~1e-8 at
     # this speed, tests/test_ride.py). At 10.8 km/h (3 m/s) the wheelset delays oscillate with a
     # period of 0.15 Hz: the default 0.5 Hz panels are 1.3e-4 off in r.m.s., the speed-aware grid
@@ -107,7 +107,7 @@ def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible):
     from railride.response import output_psd, wheel_transfer
 
     assert main(["psd", "--vehicle", str(VEHICLE_CSV), "--points", "24.5,0", "--speed-kmh", "10.8",
-                 "--f-min", "4", "--f-max", "20", "--out", "/dev/null"]) == 0
+                 "--f-min", "4", "--f-max", "20", "--out", str(tmp_path / "psd.csv")]) == 0
     err = capsys.readouterr().err
     printed = float(err.split("r.m.s. ")[1].split()[0])
     g = uniform_grid(4.0, 20.0, 2**18 + 1)
@@ -116,16 +116,38 @@ def test_psd_rms_at_low_speed_matches_a_uniform_reference(capsys, flexible):
     assert printed == pytest.approx(ref, rel=1e-5)
 
 
-def test_set_overrides_a_parameter(capsys, vehicle):
+def test_set_overrides_a_parameter(capsys, vehicle, tmp_path):
     # Oracle: the modes of a model built from the changed vehicle directly.
     from railride.model import build_model
     from railride.parameters import with_overrides
 
     assert main(["modes", "--vehicle", str(VEHICLE_CSV), "--set", "bending1.f_hz=9.22", "--set", "ks = 1.5e6",
-                 "--csv", "/dev/null"]) == 0
+                 "--csv", str(tmp_path / "modes.csv")]) == 0
     text = capsys.readouterr().out
     expected = modes(build_model(with_overrides(vehicle, {"bending1.f_hz": 9.22, "ks": 1.5e6})))
     row = expected[expected.name == "car-body 1st bending"].iloc[0]
     assert f"{row.f_undamped_hz:9.3f}" in text
     assert main(["modes", "--vehicle", str(VEHICLE_CSV), "--set", "ks"]) == 2
     assert "--set 'ks': expected NAME=VALUE" in capsys.readouterr().err
+    for extra in (["--rigid", "--set", "bending1.f_hz=9.22"], ["--n-bending", "1", "--set", "bending2.zeta=0.01"]):
+        assert main(["modes", "--vehicle", str(VEHICLE_CSV), *extra]) == 2
+        assert "would have no effect" in capsys.readouterr().err
+
+
+def test_atomic_write_leaves_special_files_alone(tmp_path):
+    # Oracle: the file type after writing; a FIFO (like /dev/null) must stay a FIFO.
+    import os
+    import stat
+    import threading
+
+    from railride.cli import write_csv_atomic
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_text()))
+    reader.start()
+    write_csv_atomic(pd.DataFrame({"a": [1.5]}), fifo)
+    reader.join(timeout=10)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert got == ["a\n1.5\n"]

@@ -167,7 +167,8 @@ def test_overrides_change_parameters_and_modes(vehicle):
     assert replace(vehicle, ks=1.5e6).ks == v.ks
     for bad, match in [({"kz": 1.0}, "override 'kz'"), ({"ks": "soft"}, "override 'ks' = 'soft': expected a number"),
                        ({"bending3.f_hz": 20.0}, "override 'bending3.f_hz'"), ({"ks": -1.0}, "parameter 'ks'"),
-                       ({"bending1.zeta": 1.5}, "'zeta'")]:
+                       ({"bending1.zeta": 1.5}, "'zeta'"), ({"source": "x"}, "override 'source' = 'x': expected a key"),
+                       ({"bending01.f_hz": 9.0}, "override 'bending01.f_hz'"), ({"ks": True}, "expected a number")]:
         with pytest.raises(ParameterError, match=match):
             with_overrides(vehicle, bad)
 

@@ -112,6 +112,17 @@ def test_ride_sweep_refuses_band_limits_inside_panels(flexible, points):
     assert not g.has_edge(4.0) and g.has_edge(0.1) and g.has_edge(150.0)
     with pytest.raises(ValueError, match="band limit 4 Hz of 'band_rms_4_20' is not a panel edge"):
         ride_sweep(flexible, g, points, SPEC, [50.0], "partial", "band_rms_4_20")
+    half = peak_grid(0.1, 100.0, poles, breakpoints=[4.0])  # the upper limit is checked too
+    with pytest.raises(ValueError, match="band limit 20 Hz of 'band_rms_4_20' is not a panel edge"):
+        ride_sweep(flexible, half, points, SPEC, [50.0], "partial", "band_rms_4_20")
     ok = peak_grid(0.1, 100.0, poles, breakpoints=[4.0, 20.0])
     assert ok.has_edge(4.0) and ok.has_edge(20.0)
     assert len(ride_sweep(flexible, ok, points, SPEC, [50.0], "partial", "band_rms_4_20")) == len(points)
+    # a trapezoid grid integrates a jump at a node to O(step) only (5.6e-5 on 0.0025 Hz steps):
+    # it serves a band only as its ends
+    wide = uniform_grid(0.1, 100.0, 39961)  # 4 and 20 Hz are nodes
+    assert not wide.has_edge(4.0) and wide.has_edge(0.1) and wide.has_edge(100.0)
+    with pytest.raises(ValueError, match="band limit 4 Hz .* trapezoid grid"):
+        ride_sweep(flexible, wide, points, SPEC, [95.0], "partial", "band_rms_4_20")
+    exact = uniform_grid(4.0, 20.0, 8001)  # step 0.002 Hz: resolves the delays at 95 m/s
+    assert len(ride_sweep(flexible, exact, points, SPEC, [95.0], "partial", "band_rms_4_20")) == len(points)

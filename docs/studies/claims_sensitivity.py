@@ -4,7 +4,10 @@ One-at-a-time changes of the model's uncertain inputs (and a few combinations), 
 with the full claims table (``railride.validation.evaluate_claims``, the workflow's speed grid)
 and printed as a Markdown table: claims passing, and the values of the claims that matter.
 
-Run:  .venv/bin/python docs/studies/claims_sensitivity.py [--processes 2]   (~2 minutes on 2 cores)
+Run:  .venv/bin/python docs/studies/claims_sensitivity.py [--processes 2]   (~20 s on 2 cores)
+
+Some claims look at fixed frequency windows (the 15.12 Hz second bending, 7-12 Hz for the first
+bending peak): under a mode-frequency change they still measure those windows.
 
 A study, not a test and not part of the pipeline.
 """

@@ -20,8 +20,16 @@ __all__ = ["main", "write_csv_atomic"]
 
 
 def write_csv_atomic(frame: pd.DataFrame, path: str | Path, float_format: str = "%.10g") -> None:
-    """Write ``frame`` to ``path`` through a temporary file in the same folder, then rename."""
+    """Write ``frame`` to ``path`` through a temporary file in the same folder, then rename.
+
+    A target that exists and is not a regular file (``/dev/null``, a FIFO, a terminal) is
+    written to directly: renaming onto it would replace the device with a file.
+    """
     path = Path(path)
+    if path.exists() and not path.is_file():
+        with open(path, "w", newline="") as handle:
+            frame.to_csv(handle, index=False, float_format=float_format, lineterminator="\n")
+        return
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
@@ -61,9 +69,15 @@ def _build(args):
                 raise ValueError(f"--set {item!r}: expected NAME=VALUE, e.g. ks=1.5e6 or bending1.f_hz=9.22")
             overrides[name.strip()] = value.strip()
         vehicle = with_overrides(vehicle, overrides)
-    if args.rigid:
-        return build_model(vehicle, 0, 0)
-    return build_model(vehicle, args.n_bending, args.n_torsion)
+    model = build_model(vehicle, 0, 0) if args.rigid else build_model(vehicle, args.n_bending, args.n_torsion)
+    for item in args.set:  # a mode changed but not in the model would be silently ignored
+        name = item.partition("=")[0].strip().partition(".")[0]
+        for kind, used in (("bending", model.n_bending), ("torsion", model.n_torsion)):
+            order = name[len(kind):]
+            if name.startswith(kind) and order.isdigit() and int(order) > used:
+                raise ValueError(f"--set {item!r}: the model uses {used} {kind} mode(s) "
+                                 "(--rigid, --n-bending, --n-torsion), so this change would have no effect")
+    return model
 
 
 def _cmd_modes(args) -> int:

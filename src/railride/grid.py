@@ -43,8 +43,9 @@ class FrequencyGrid:
     band_hz : (float, float) or None
         Integration band, Hz (the outer panel edges, not the nodes).
     edges_hz : ndarray or None
-        Panel edges, Hz (Gauss-Legendre grids), or the nodes (trapezoid grids): where an
-        integrand may jump (band limits). ``None``: unknown.
+        Panel edges, Hz (Gauss-Legendre grids: where an integrand may jump, e.g. band limits),
+        or the nodes (trapezoid grids). ``None``: unknown. (Since session 2 ``panel_hz`` is a
+        property derived from them, no longer a field.)
     rule : {"gauss-legendre", "trapezoid"} or None
         Quadrature rule; ``None``: unknown (e.g. a grid assembled by hand). Grids of unknown
         rule are not checked for delay resolution or band edges.
@@ -66,15 +67,19 @@ class FrequencyGrid:
             return None
         return float(np.max(np.diff(self.edges_hz)))
 
-    def has_edge(self, f_hz: float, rtol: float = 1e-12) -> bool:
-        """Whether ``f_hz`` (Hz) is a panel edge, or outside the band (where nothing is
-        integrated); ``True`` when the edges are unknown."""
+    def has_edge(self, f_hz: float) -> bool:
+        """Whether an integrand may jump at ``f_hz`` (Hz) without spoiling the rule: a panel edge
+        of a Gauss-Legendre grid (to the 1e-12 f_max with which :func:`peak_grid` merges
+        edges), or a point outside the band's interior. A trapezoid grid has no interior edge:
+        a jump at a node still costs O(step). ``True`` when the rule is unknown."""
         if self.edges_hz is None or self.rule is None:
             return True
         lo, hi = self.band_hz if self.band_hz is not None else (self.edges_hz[0], self.edges_hz[-1])
         if not lo < f_hz < hi:
             return True
-        return bool(np.any(np.abs(self.edges_hz - f_hz) <= rtol * max(abs(f_hz), 1.0)))
+        if self.rule == "trapezoid":
+            return False
+        return bool(np.any(np.abs(self.edges_hz - f_hz) <= 1e-12 * max(abs(hi), 1.0)))
 
     def covers(self, f_lo: float, f_hi: float) -> bool:
         """Whether the grid's band (its panel edges, not its nodes) contains [f_lo, f_hi] Hz."""

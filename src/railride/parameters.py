@@ -245,26 +245,29 @@ def with_overrides(vehicle: Vehicle, overrides: dict[str, float]) -> Vehicle:
     source = f"{vehicle.source} with overrides"
     scalars: dict[str, float] = {}
     modes = {(m.kind, m.order): m for m in vehicle.modes}
+    valid = f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}"
     for key, raw in overrides.items():
+        name, _, fld = str(key).partition(".")
+        kind = name.rstrip("0123456789")
+        order = name[len(kind):]
+        is_mode = kind in _MODE_KINDS and order.isdigit() and not order.startswith("0") and fld in ("f_hz", "zeta")
+        if key not in PARAMETER_SPEC and not is_mode:
+            raise _fail(source, f"override {key!r}", raw, valid)
         try:
+            if isinstance(raw, bool):
+                raise TypeError
             value = float(raw)
         except (TypeError, ValueError):
             raise _fail(source, f"override {key!r}", raw, "a number") from None
         if key in PARAMETER_SPEC:
             scalars[key] = value
             continue
-        name, _, fld = key.partition(".")
-        kind = name.rstrip("0123456789")
-        order = name[len(kind):]
-        if kind in _MODE_KINDS and order.isdigit() and fld in ("f_hz", "zeta"):
+        if is_mode:
             mode = modes.get((kind, int(order)))
             if mode is None:
                 raise _fail(source, f"override {key!r}", raw,
                             f"a mode of the vehicle: {sorted(f'{k}{o}' for k, o in modes)}")
             modes[kind, int(order)] = replace(mode, **{fld: value})
-            continue
-        raise _fail(source, f"override {key!r}", raw,
-                    f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}")
     return replace(vehicle, **scalars, modes=tuple(modes.values()), source=source)
 
 

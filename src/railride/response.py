@@ -286,10 +286,11 @@ def check_delay_resolution(grid: FrequencyGrid, span_m: float, v_min_m_s: float,
         return
     limit = grid.oscillation_limit(delay_rtol)
     v_ok = grid.panel_hz * span_m / limit
+    rule = f"{grid.rule} order {grid.order}" if grid.rule == "gauss-legendre" else f"{grid.rule} step"
     if v_min_m_s < v_ok * (1 - 1e-9):
         raise ValueError(
             f"speeds_m_s = {v_min_m_s!r}: below {v_ok:.4g} m/s, the slowest speed this grid resolves: its "
-            f"widest panel, {grid.panel_hz:.4g} Hz of {grid.rule} order {grid.order}, integrates at most "
+            f"widest panel, {grid.panel_hz:.4g} Hz ({rule}), integrates at most "
             f"{limit:.3g} periods of exp(j 2 pi f dx / v) to {delay_rtol:g} for the {span_m:g} m wheelset span; "
             f"build the grid with railride.ride.ride_grid(..., v_min_m_s={v_min_m_s!r})"
         )

@@ -131,6 +131,8 @@ def ride_grid(
         Options of :func:`railride.grid.peak_grid` (``order``, ``max_panel_hz``, ...).
     """
     edges = sorted({b for d in DEFINITIONS.values() for b in d.band_hz})
+    if not (isinstance(delay_rtol, (int, float)) and 0 < delay_rtol < 1):
+        raise ValueError(f"delay_rtol = {delay_rtol!r}: expected 0 < delay_rtol < 1")
     if v_min_m_s is not None:
         v_min = positive_number(v_min_m_s, "v_min_m_s", "m/s")
         x = np.asarray(model.vehicle.wheelset_x, dtype=float)
@@ -193,8 +195,9 @@ def ride_sweep(
     for limit in d.band_hz:  # a jump of the weight inside a panel costs ~1e-3 (benchmarks/README.md)
         if not grid.has_edge(limit):
             raise ValueError(
-                f"grid: the band limit {limit:g} Hz of {definition!r} is not a panel edge, so the quadrature "
-                f"integrates a jump; build the grid with ride_grid or peak_grid(..., breakpoints=[{limit:g}])"
+                f"grid: the band limit {limit:g} Hz of {definition!r} is not a panel edge of this "
+                f"{grid.rule} grid, so the quadrature integrates a jump; build the grid with ride_grid, "
+                f"peak_grid(..., breakpoints=[{limit:g}]), or a uniform grid on exactly {d.band_hz} Hz"
             )
     kw = {} if parts is None else {"parts": parts}
     outputs = {name: model.body_vector(p.x_m, p.y_m, **kw) for name, p in points.items()}
