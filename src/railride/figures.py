@@ -41,7 +41,7 @@ from .grid import FrequencyGrid, peak_grid
 from .model import BODY_PARTS, Model, build_model
 from .parameters import FloorPoint, Vehicle
 from .response import averaging_frequencies, output_psd, wheel_transfer
-from .ride import DEFINITIONS, ride_grid, ride_sweep
+from .ride import band_limits_hz, ride_grid, ride_sweep
 
 __all__ = [
     "COHERENCES",
@@ -124,8 +124,7 @@ def frequency_grid(models: Iterable[Model], f_min_hz: float, f_max_hz: float, **
     """A :func:`~railride.grid.peak_grid` refined around the poles of all ``models``."""
     poles = np.concatenate([PoleResidue.from_model(m).poles for m in models])
     # every ride-index band limit is a panel edge (a jump inside a Gauss panel costs ~1e-3)
-    edges = sorted({b for d in DEFINITIONS.values() for b in d.band_hz})
-    return peak_grid(f_min_hz, f_max_hz, poles, breakpoints=edges, **options)
+    return peak_grid(f_min_hz, f_max_hz, poles, breakpoints=band_limits_hz(), **options)
 
 
 def speed_grid(min_m_s: float, max_m_s: float, step_m_s: float, include_m_s: Sequence[float] = ()) -> np.ndarray:

@@ -255,17 +255,6 @@ def _check_coherences(coherences, label: str = "coherences") -> tuple[str, ...]:
     return tuple(dict.fromkeys(names))
 
 
-def positive_number(value, name: str, unit: str) -> float:
-    """``float(value)`` if it is a finite number > 0, else ``ValueError`` naming ``name`` and ``unit``."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        x = math.nan
-    if not (math.isfinite(x) and x > 0):
-        raise ValueError(f"{name} = {value!r}: expected a number 0 < {name} < inf ({unit})")
-    return x
-
-
 def check_delay_resolution(grid: FrequencyGrid, span_m: float, v_min_m_s: float,
                            delay_rtol: float = DELAY_RTOL) -> None:
     """Raise ``ValueError`` if ``grid`` cannot integrate the wheelset-delay oscillation
@@ -355,8 +344,8 @@ def band_integrals_by_coherence(
                          f"WheelTransfer's {wt.f_hz.size}; evaluate it on grid.f_hz")
     names = _check_coherences(coherences)
     speeds = trk._positive_speeds(np.atleast_1d(speeds_m_s))
-    max_block_mib = positive_number(max_block_mib, "max_block_mib", "MiB")
-    delay_rtol = positive_number(delay_rtol, "delay_rtol", "-")
+    max_block_mib = trk._positive_scalar(max_block_mib, "max_block_mib", "MiB")
+    delay_rtol = trk._positive_scalar(delay_rtol, "delay_rtol", "-")
     nf, n_out = wt.common.shape[:2]
     q = np.asarray(grid.weights, dtype=float)
     if weight is not None:

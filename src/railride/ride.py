@@ -27,13 +27,14 @@ from . import comfort
 from .frf import PoleResidue
 from .grid import MAX_NODES, FrequencyGrid, oscillation_limit, peak_grid
 from .model import Model
-from .response import DELAY_RTOL, band_integrals_by_coherence, positive_number, wheel_transfer
-from .track import TrackSpectrum
+from .response import DELAY_RTOL, band_integrals_by_coherence, wheel_transfer
+from .track import TrackSpectrum, _positive_scalar
 
 __all__ = [
     "DEFINITIONS",
     "PAPER_DEFINITION",
     "RideIndex",
+    "band_limits_hz",
     "ride_grid",
     "ride_index_weight",
     "ride_sweep",
@@ -100,6 +101,11 @@ def ride_index_weight(name: str, f_hz) -> np.ndarray:
     return w
 
 
+def band_limits_hz() -> list[float]:
+    """Every definition's band limits (Hz), sorted: the panel edges a ride grid needs."""
+    return sorted({b for d in DEFINITIONS.values() for b in d.band_hz})
+
+
 def ride_grid(
     model: Model,
     f_min: float = 0.1,
@@ -130,11 +136,11 @@ def ride_grid(
     **kw
         Options of :func:`railride.grid.peak_grid` (``order``, ``max_panel_hz``, ...).
     """
-    edges = sorted({b for d in DEFINITIONS.values() for b in d.band_hz})
+    edges = band_limits_hz()
     if not (isinstance(delay_rtol, (int, float)) and 0 < delay_rtol < 1):
         raise ValueError(f"delay_rtol = {delay_rtol!r}: expected 0 < delay_rtol < 1")
     if v_min_m_s is not None:
-        v_min = positive_number(v_min_m_s, "v_min_m_s", "m/s")
+        v_min = _positive_scalar(v_min_m_s, "v_min_m_s", "m/s")
         x = np.asarray(model.vehicle.wheelset_x, dtype=float)
         periods = oscillation_limit(delay_rtol, "gauss-legendre", kw.get("order", 8))
         limit = periods * v_min / float(x.max() - x.min())

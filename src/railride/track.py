@@ -80,10 +80,11 @@ FloatArray = NDArray[np.float64]
 #: Coherence models of Section 4.2 of the paper.
 COHERENCE_MODELS: tuple[str, ...] = ("correlated", "uncorrelated", "partial")
 
-#: :func:`rail_components` as a linear map of the two base spectra:
-#: ``S_common = a Sv + b Sc`` and ``S_diff = c Sv + d Sc`` with ``((a, b), (c, d))`` below
-#: (from S_rr = Sv + Sc and S_rl = Sv + Sc, 0, Sv - Sc; see :func:`rail_psds`). Sweeps over
-#: speed use it to evaluate Sv and Sc once for all coherence models.
+#: The coherence models themselves, as linear maps of the two base spectra:
+#: ``S_common = a Sv + b Sc`` and ``S_diff = c Sv + d Sc`` with ``((a, b), (c, d))`` below.
+#: The single definition behind :func:`rail_components` and :func:`rail_psds`
+#: (S_rr = S_common + S_diff = Sv + Sc; S_rl = S_common - S_diff = Sv + Sc, 0, Sv - Sc);
+#: speed sweeps use it to evaluate Sv and Sc once for all models.
 COMPONENT_MIX: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {
     "correlated": ((1.0, 1.0), (0.0, 0.0)),
     "uncorrelated": ((0.5, 0.5), (0.5, 0.5)),
@@ -714,17 +715,8 @@ def rail_psds(
         Spatial frequency, cycle/m (> 0).
     model : {"correlated", "uncorrelated", "partial"}
     """
-    _check_model(model)
-    sv = spectrum.vertical(n_cyc_per_m)
-    sc = spectrum.cross_level(n_cyc_per_m)
-    s_rr = sv + sc
-    if model == "correlated":
-        s_rl = s_rr.copy()
-    elif model == "uncorrelated":
-        s_rl = np.zeros_like(s_rr)
-    else:
-        s_rl = sv - sc
-    return s_rr, s_rl
+    s_common, s_diff = rail_components(spectrum, n_cyc_per_m, model)
+    return s_common + s_diff, s_common - s_diff
 
 
 def coherence(
@@ -770,10 +762,10 @@ def rail_components(
         Spatial frequency, cycle/m (> 0).
     model : {"correlated", "uncorrelated", "partial"}
     """
-    if _check_model(model) == "partial":  # exact, avoids round-off in (Sv+Sc +- (Sv-Sc))/2
-        return spectrum.vertical(n_cyc_per_m), spectrum.cross_level(n_cyc_per_m)
-    s_rr, s_rl = rail_psds(spectrum, n_cyc_per_m, model)
-    return 0.5 * (s_rr + s_rl), 0.5 * (s_rr - s_rl)
+    (a, b), (c, d) = COMPONENT_MIX[_check_model(model)]
+    sv = spectrum.vertical(n_cyc_per_m)
+    sc = spectrum.cross_level(n_cyc_per_m)
+    return a * sv + b * sc, c * sv + d * sc
 
 
 # --------------------------------------------------------------------------------------------
