@@ -10,7 +10,7 @@ One process, one core, the same inputs for every method:
 
 (a) this project: ``ride_grid`` (poles, peak grid) -> ``ride_sweep`` with the three coherence
     models at once (pole-residue FRF once, then ``band_integrals_by_coherence``), i.e. what
-    ``railride.figures.ride_sweeps`` runs per model; the tidy DataFrame included;
+    ``railride.replication.figures.ride_sweeps`` runs per model; the tidy DataFrame included;
 (b) straightforward baseline: for every speed and frequency, a dense np.linalg.solve of the
     20x20 dynamic stiffness (8 right-hand sides), then for each coherence model the 8x8 input
     matrix (track.input_csd_matrix) and Eq. 21 H S H^H (response.output_psd_double_sum), in

@@ -24,7 +24,7 @@ psd:
   f_max_hz: 25.0
 
 # Car-body modes are marked on the spectra (Figs. 3-5, 7, 8, 10, 11) from the vehicle's modes
-# file, at their frequencies in the coupled model (railride.figures.car_body_modes).
+# file, at their frequencies in the coupled model (railride.replication.figures.car_body_modes).
 # The paper's statements and quoted values shown on a figure are rows of the claims table
 # (data/targets/claims.csv), named here by their id; the figure quotes them, it does not copy
 # numbers from this file.
@@ -93,12 +93,12 @@ fig16:
     record_s: 120.0
     step_kmh: 2.0           # frequency-domain curve
 
-# ---- readings scan (railride.readings; factors and levels are declared there, docs/errata.md R)
+# ---- readings scan (railride.replication.readings; factors and levels are declared there, docs/errata.md R)
 readings:
   y_scan: {min_m: 0.0, max_m: 1.69, step_m: 0.01}   # side-wall y reported at the default reading
   # The reading the figures, Table 3 and Fig. 16 use (README "Replication status"):
   #   null: the files above as they are (the preferred level of every factor);
-  #   default: the scan's default reading (railride.readings.DEFAULT_READING);
+  #   default: the scan's default reading (railride.replication.readings.DEFAULT_READING);
   #   {direction: trailing, y_side_m: 1.1, ...}: those levels, the others as in the files.
   # A reading sets the vehicle's arms and bending modal mass, the side-wall y and end of the
   # points, the spectrum's amplitude and cross-level, and ride_index (and the speed step when

@@ -68,12 +68,12 @@ BUGS = [
     ),
     (
         "figure PSD data x2",
-        "figures.py",
+        "replication/figures.py",
         "PSD_ROLL if roll else PSD_VERTICAL: psd[:, j],",
         "PSD_ROLL if roll else PSD_VERTICAL: 2 * psd[:, j],",
         [
-            "tests/test_figures.py::test_figure_psd_data_is_the_closed_form",
-            "tests/test_figures.py::test_psd_speeds_data_is_the_closed_form_at_each_speed",
+            "tests/replication/test_figures.py::test_figure_psd_data_is_the_closed_form",
+            "tests/replication/test_figures.py::test_psd_speeds_data_is_the_closed_form_at_each_speed",
         ],
     ),
     (
@@ -102,10 +102,12 @@ BUGS = [
     ),
     (
         "worst speed moved from 83 to 80 m/s",
-        "validation.py",
+        "replication/context.py",
         "V_WORST = 83.0",
         "V_WORST = 80.0",
-        ["tests/test_validation.py::test_worst_speed_claims_are_evaluated_at_the_stated_speed"],
+        [
+            "tests/replication/test_validation.py::test_worst_speed_claims_are_evaluated_at_the_stated_speed"
+        ],
     ),
 ]
 

@@ -242,7 +242,7 @@ def test_walk_finds_the_public_api():
     nothing would pass every check below)."""
     names = {qual for qual, _, _ in CALLABLES}
     for expected in (
-        "railride.validation.load_claims",
+        "railride.replication.claims.load_claims",
         "railride.parameters.load_vehicle",
         "railride.response.wheel_transfer",
         "railride.track.TrackSpectrum",

@@ -167,7 +167,7 @@ def test_speeds():
 
 def test_schemas_and_library_agree():
     # Oracle: the library's own name tables; the schemas' enums are written by hand.
-    from railride.figures import VARIANTS
+    from railride.model import VARIANTS
     from railride.ride import DEFINITIONS
 
     row = SCHEMA["$defs"]["row"]["properties"]

@@ -91,7 +91,7 @@ def _railride(inst: dict, *args: str) -> str:
 
 def test_wheel_imports_from_the_new_venv_and_finds_its_data(installed):
     code = (
-        "import railride, railride.validation as v, railride.datafiles as d;"
+        "import railride, railride.replication.claims as v, railride.datafiles as d;"
         "print(railride.__file__); print(len(v.load_claims())); print(d.data_dir())"
     )
     out = _run([str(installed["python"]), "-c", code], installed["work"], installed["env"])

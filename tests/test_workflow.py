@@ -84,8 +84,8 @@ def test_every_output_exists_and_parses(run):
 def _reduced_setup():
     import yaml
 
-    from railride import figures as F
     from railride.parameters import load_points, load_vehicle
+    from railride.replication import figures as F
     from railride.track import by_name
 
     vehicle = load_vehicle(ROOT / "data/vehicles/shinkansen100.csv")
@@ -96,14 +96,15 @@ def _reduced_setup():
 
 def test_outputs_hold_the_numbers_the_config_asks_for(run):
     # Oracle: the library called directly with the reduced config's settings (the library's
-    # numbers are checked against closed forms in tests/test_figures.py, test_cli.py, ...), and
+    # numbers are checked against closed forms in tests/replication/test_figures.py, test_cli.py, ...), and
     # Eqs. 32-33 written out: the pipeline passes spectrum, speed, band, points, grid and
     # coherence through unchanged and writes the values without rescaling. CSVs are written with
     # 10 significant digits: rtol 1e-9.
     import numpy as np
 
-    from railride import figures as F
-    from railride.validation import load_claims
+    from railride.replication import figures as F
+    from railride.replication.claims import load_claims
+    from railride.ride import speed_grid
 
     res = run / "results"
     setup = _reduced_setup()
@@ -116,7 +117,7 @@ def test_outputs_hold_the_numbers_the_config_asks_for(run):
 
     f13 = pd.read_csv(res / "data" / "fig13.csv")
     assert set(f13["point"]) == {"B", "D", "F"} and set(f13["body"]) == {"flexible", "rigid"}
-    speeds = F.speed_grid(25.0, 110.0, 5.0, [83.0])
+    speeds = speed_grid(25.0, 110.0, 5.0, [83.0])
     np.testing.assert_array_equal(np.unique(f13["v_m_s"]), speeds)
     sweeps = F.ride_sweeps(setup, speeds, "wb_rms", ("flexible", "rigid"), ("partial",))
     ref13 = F.select_sweeps(sweeps, ["B", "D", "F"], ["flexible", "rigid"], ["partial"])
@@ -180,9 +181,8 @@ def test_config_schema_and_library_agree():
     import yaml
 
     from railride import track
-    from railride.figures import speed_grid
-    from railride.ride import DEFINITIONS
-    from railride.validation import Context
+    from railride.replication.context import Context
+    from railride.ride import DEFINITIONS, speed_grid
 
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
     props = schema["properties"]

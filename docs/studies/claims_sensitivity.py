@@ -1,7 +1,7 @@
 """Which uncertain inputs move the claims we do not reproduce? (docs/errata.md E13)
 
 One-at-a-time changes of the model's uncertain inputs (and a few combinations), each evaluated
-with the full claims table (``railride.validation.evaluate_claims``, the workflow's speed grid)
+with the full claims table (``railride.replication.claims.evaluate_claims``, the workflow's speed grid)
 and printed as a Markdown table: claims passing, and the values of the claims that matter.
 
 Run:  .venv/bin/python docs/studies/claims_sensitivity.py [--processes 2]   (~20 s on 2 cores)
@@ -17,8 +17,8 @@ from __future__ import annotations
 import argparse
 from multiprocessing import Pool
 
-from railride.figures import speed_grid
-from railride.validation import evaluate_claims
+from railride.replication.claims import evaluate_claims
+from railride.ride import speed_grid
 
 SPEEDS = speed_grid(25.0, 110.0, 0.25, [83.0]).tolist()  # config/config.yaml ride.speeds
 SHOWN = [

@@ -25,9 +25,8 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
-from .figures import build_variant
 from .frf import modes
-from .model import Model
+from .model import Model, build_variant
 from .parameters import with_overrides
 from .studies import Evaluator
 

@@ -32,7 +32,7 @@ from ._checks import check_instance
 from .beam import bending_shape, torsion_shape
 from .parameters import Vehicle
 
-__all__ = ["BODY_PARTS", "Model", "build_model"]
+__all__ = ["BODY_PARTS", "VARIANTS", "Model", "build_model", "build_variant"]
 
 #: Contributions to a floor point's vertical motion that an output may include.
 BODY_PARTS = ("bounce", "pitch", "roll", "bending", "torsion")
@@ -324,3 +324,41 @@ def build_model(
     for arr in (M, C, K, D):
         arr.setflags(write=False)
     return Model(v, nb, nt, tuple(names), inputs, M, C, K, D)
+
+
+#: Car-body model variants: (n_bending, n_torsion, parts of the floor-point motion).
+#: ``None`` means all the modes the vehicle lists. The paper's Fig. 14 uses all four.
+VARIANTS: dict[str, tuple[int | None, int | None, tuple[str, ...]]] = {
+    "flexible": (None, None, BODY_PARTS),
+    "rigid": (0, 0, BODY_PARTS),
+    "rigid_no_roll": (0, 0, tuple(p for p in BODY_PARTS if p != "roll")),
+    "bending_only": (None, 0, BODY_PARTS),
+}
+
+
+# ---------------------------------------------------------------------------- building blocks
+def build_variant(vehicle: Vehicle, variant: str) -> tuple[Model, tuple[str, ...]]:
+    """The model and the floor-motion parts of a variant of :data:`VARIANTS`.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    variant : str
+        A key of :data:`VARIANTS` (``flexible``, ``rigid``, ``rigid_no_roll``, ``bending_only``).
+
+    Returns
+    -------
+    (Model, tuple of str)
+        The model and the parts of :data:`railride.model.BODY_PARTS` its floor motion includes.
+
+    Raises
+    ------
+    ValueError
+        For an unknown variant.
+    """
+    try:
+        nb, nt, parts = VARIANTS[variant]
+    except KeyError:
+        raise ValueError(f"variant = {variant!r}: expected one of {sorted(VARIANTS)}") from None
+    return build_model(vehicle, nb, nt), parts

@@ -1,9 +1,7 @@
-"""Pages of the workflow's HTML report: the verdict table of the landing page and Markdown
-documents (Table 3, the errata) rendered as standalone HTML.
+"""Markdown tables and Markdown documents rendered as standalone HTML pages.
 
-Pure functions on already-loaded tables and texts; the workflow (``workflow/scripts/``) reads
-and writes the files. The landing page itself is ``workflow/report/workflow.rst``; it includes
-the verdict table that :func:`verdict_table` makes from the validation result.
+Pure functions on already-loaded tables and texts (the workflow's report pages: Table 3, the
+errata; the replication's validation tables build on :func:`markdown_table`).
 """
 
 from __future__ import annotations
@@ -11,23 +9,11 @@ from __future__ import annotations
 import html
 from collections.abc import Iterable, Sequence
 
-import pandas as pd
+__all__ = [
+    "markdown_page",
+    "markdown_table",
+]
 
-__all__ = ["VERDICT_COLUMNS", "markdown_page", "markdown_table", "verdict_table"]
-
-#: Columns of :func:`verdict_table`.
-VERDICT_COLUMNS = ("section", "claim", "paper", "ours", "verdict")
-
-# Where a column of the validation table may be found (first match wins): the table is written
-# by railride.validation, whose column names may still change.
-_SOURCES = {
-    "section": ("section",),
-    "claim": ("statement", "claim"),
-    "paper": ("paper_value", "paper"),
-    "ours": ("our_value", "ours", "value"),
-    "verdict": ("status", "verdict"),
-}
-_VERDICT_WORDS = {"pass": "reproduced", "fail": "not reproduced"}
 
 _STYLE = (
     "body{font-family:'DejaVu Sans',Arial,sans-serif;font-size:14px;line-height:1.45;"
@@ -38,66 +24,6 @@ _STYLE = (
     "code{background:#f4f4f4;padding:0 0.2em}"
     "h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.4em}"
 )
-
-
-def verdict_table(validation: pd.DataFrame, claims: pd.DataFrame | None = None) -> pd.DataFrame:
-    """One row per claim of the paper: its section, text, the paper's and our value, the verdict.
-
-    Statuses ``pass``/``fail`` read "reproduced" / "not reproduced"; a claim whose ``role`` is
-    ``identification`` (used to choose an interpretation, not an independent check) says so.
-    The quantity compared follows the claim in brackets.
-
-    Parameters
-    ----------
-    validation : DataFrame
-        The table of :func:`railride.validation.evaluate_claims` (as written to
-        ``results/validation.csv``).
-    claims : DataFrame, optional
-        The claims table (``data/targets/claims.csv``), for the ``quantity`` of each claim (by
-        ``id``) where ``validation`` has no ``quantity`` column.
-
-    Returns
-    -------
-    DataFrame
-        Columns :data:`VERDICT_COLUMNS`.
-
-    Raises
-    ------
-    ValueError
-        If a column the verdict needs is missing (the message lists the columns found).
-    """
-    cols = {}
-    for out, candidates in _SOURCES.items():
-        found = [c for c in candidates if c in validation.columns]
-        if not found:
-            raise ValueError(
-                f"validation table: no column for {out!r} (looked for {list(candidates)}, "
-                f"found {list(validation.columns)})"
-            )
-        cols[out] = validation[found[0]].astype(str)
-    claim = cols["claim"]
-    quantity = None
-    if "quantity" in validation.columns:
-        quantity = validation["quantity"].astype(str)
-    elif claims is not None and {"id", "quantity"} <= set(claims.columns) and "id" in validation:
-        by_id = dict(zip(claims["id"].astype(str), claims["quantity"].astype(str)))
-        quantity = validation["id"].astype(str).map(lambda i: by_id.get(i, ""))
-    if quantity is not None:
-        claim = claim.where(quantity.str.strip() == "", claim + " [" + quantity + "]")
-    verdict = cols["verdict"].map(lambda s: _VERDICT_WORDS.get(s.strip().lower(), s))
-    if "role" in validation.columns:
-        ident = validation["role"].astype(str).str.strip().str.lower() == "identification"
-        verdict = verdict.where(~ident, verdict + " (identification)")
-    return pd.DataFrame(
-        {
-            "section": cols["section"],
-            "claim": claim,
-            "paper": cols["paper"].str.replace(";", "; "),
-            "ours": cols["ours"].str.replace(";", "; "),
-            "verdict": verdict,
-        },
-        columns=list(VERDICT_COLUMNS),
-    )
 
 
 def markdown_table(

@@ -48,9 +48,11 @@ __all__ = [
     "RideIndex",
     "band_limits_hz",
     "check_speeds",
+    "frequency_grid",
     "ride_grid",
     "ride_index_weight",
     "ride_sweep",
+    "speed_grid",
 ]
 
 
@@ -409,3 +411,67 @@ def _check_grid(grid) -> None:
         raise TypeError(
             f"grid = {grid!r}: expected a railride.grid.FrequencyGrid (ride_grid, peak_grid)"
         )
+
+
+def frequency_grid(
+    models: Iterable[Model], f_min_hz: float, f_max_hz: float, **options: object
+) -> FrequencyGrid:
+    """A :func:`~railride.grid.peak_grid` refined around the poles of all ``models``.
+
+    Every ride-index band limit is a panel edge.
+
+    Parameters
+    ----------
+    models : iterable of Model
+        The models whose poles refine the grid.
+    f_min_hz, f_max_hz : float
+        Band, Hz.
+    **options : object
+        Further options of :func:`railride.grid.peak_grid` (``max_panel_hz``, ``order``, ...).
+
+    Returns
+    -------
+    FrequencyGrid
+    """
+    poles = np.concatenate([PoleResidue.from_model(m).poles for m in models])
+    # every ride-index band limit is a panel edge (a jump inside a Gauss panel costs ~1e-3)
+    return peak_grid(f_min_hz, f_max_hz, poles, breakpoints=band_limits_hz(), **options)
+
+
+def speed_grid(
+    min_m_s: float, max_m_s: float, step_m_s: float, include_m_s: Sequence[float] = ()
+) -> np.ndarray:
+    """Speeds ``min, min + step, ..., max`` plus ``include_m_s``, sorted and unique.
+
+    The grid points are ``min + k * step`` (no accumulated round-off), so with a step that
+    divides ``x - min`` a speed ``x`` such as 83 m/s (298.8 km/h) is hit exactly.
+
+    Parameters
+    ----------
+    min_m_s, max_m_s : float
+        First and last speed, m/s (0 < min < max).
+    step_m_s : float
+        Step, m/s (> 0).
+    include_m_s : sequence of float
+        Further speeds, m/s (> 0), e.g. a speed the paper quotes.
+
+    Returns
+    -------
+    ndarray
+        The speeds, m/s, increasing.
+
+    Raises
+    ------
+    ValueError
+        For a bad range or step, or included speeds that are not finite and > 0.
+    """
+    if not (0 < min_m_s < max_m_s and step_m_s > 0):
+        raise ValueError(
+            f"speeds = ({min_m_s!r}, {max_m_s!r}, step {step_m_s!r}) m/s: expected 0 < min < max, step > 0"
+        )
+    n = int(np.floor((max_m_s - min_m_s) / step_m_s + 1e-9)) + 1
+    v = min_m_s + step_m_s * np.arange(n)
+    extra = np.asarray(list(include_m_s), dtype=float)
+    if extra.size and (np.any(extra <= 0) or not np.all(np.isfinite(extra))):
+        raise ValueError(f"include_m_s = {list(include_m_s)!r}: expected finite speeds > 0")
+    return np.unique(np.concatenate([v, extra]))

@@ -12,7 +12,7 @@ A study is a tracked YAML sheet (``config/studies/<name>.yaml``)::
       coherence: [partial]         # or "all"
       speeds_kmh: "90:396:2"       # first:last:step, or a list, km/h
       definition: wb_rms           # railride.ride.DEFINITIONS
-      body: flexible               # railride.figures.VARIANTS
+      body: flexible               # railride.model.VARIANTS
     grid: {}                       # railride.grid.peak_grid options for every scenario
                                    # (default: the replication's; a coarser grid must be shown
                                    # to stay within 1e-6, benchmarks/README.md)
@@ -44,8 +44,7 @@ import numpy as np
 import pandas as pd
 
 from . import track as trk
-from .figures import VARIANTS, build_variant
-from .model import Model
+from .model import VARIANTS, Model, build_variant
 from .parameters import (
     FloorPoint,
     ParameterError,
@@ -185,7 +184,7 @@ class Scenario:
         Speeds, km/h.
     definition, body : str
         Ride index (:data:`railride.ride.DEFINITIONS`), car-body variant
-        (:data:`railride.figures.VARIANTS`).
+        (:data:`railride.model.VARIANTS`).
     overrides : tuple of (str, float)
         ``--set`` changes, SI units.
     moves : tuple of (str, float)
@@ -606,7 +605,7 @@ class Evaluator:
     coherences : tuple of str
     definition : str
     body : str
-        Car-body variant (:data:`railride.figures.VARIANTS`).
+        Car-body variant (:data:`railride.model.VARIANTS`).
     grid : tuple of (str, float)
         :func:`railride.grid.peak_grid` options.
     """

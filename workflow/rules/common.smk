@@ -44,7 +44,6 @@ LIB_COMPUTE = [
         "beam",
         "cli",
         "comfort",
-        "figures",
         "frf",
         "grid",
         "model",
@@ -52,12 +51,22 @@ LIB_COMPUTE = [
         "response",
         "ride",
         "track",
+        "units",
+        "replication/figures",
     )
 ]
-LIB_PLOT = ["src/railride/plots.py"]
-LIB_REPORT = ["src/railride/report.py"]
+LIB_PLOT = ["src/railride/plots.py", "src/railride/replication/plots.py"]
+LIB_REPORT = ["src/railride/report.py", "src/railride/replication/report.py"]
 CLAIMS = "data/targets/claims.csv"
-VALIDATION_PY = "src/railride/validation.py"
+# The claims machinery (railride.replication: context, measures, claims) and the readings scan.
+VALIDATION_LIB = [
+    f"src/railride/replication/{m}.py" for m in ("context", "measures", "claims")
+]
+READINGS_LIB = [
+    f"src/railride/replication/{m}.py"
+    for m in ("readings", "bank", "scan", "scan_report")
+]
+VALIDATION_PY = VALIDATION_LIB[-1]
 
 
 def spectrum_files(wildcards=None):
@@ -91,7 +100,7 @@ ALL_TARGETS = (
         "results/tables/table3.csv",
         "results/tables/table3.md",
     ]
-    # The claims table is written in railride.validation; until that module exists the
+    # The claims table is written in railride.replication.claims; until that module exists the
     # default target leaves it out (the rule `validation` fails with a clear message).
     + (
         ["results/validation.csv", "results/validation.md"]

@@ -1,6 +1,6 @@
 # Figures 3-15, Table 3 and the errata page ("items"). For each item the script
-# workflow/scripts/figure.py computes its tidy data (railride.figures), writes it as CSV
-# (results/data/, results/tables/) and draws it (railride.plots, style workflow/matplotlibrc)
+# workflow/scripts/figure.py computes its tidy data (railride.replication.figures), writes it as CSV
+# (results/data/, results/tables/) and draws it (railride.replication.plots, style workflow/matplotlibrc)
 # into results/figures/NAME.png and .pdf.
 #
 # Two ways to build the same files, with the same script (byte-identical results):

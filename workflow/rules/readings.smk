@@ -1,8 +1,6 @@
-# The declared readings of the paper (railride.readings.LEVELS) scanned jointly: every claim of
+# The declared readings of the paper (railride.replication.readings.LEVELS) scanned jointly: every claim of
 # data/targets/claims.csv in every reading of the full factorial -> results/readings/*.csv,
 # the scan figure and the Markdown section that results/validation.md includes.
-
-READINGS_PY = "src/railride/readings.py"
 
 
 rule readings:
@@ -12,7 +10,7 @@ rule readings:
         points=config["points"],
         claims="data/targets/claims.csv",
         style=STYLE,
-        lib=LIB_COMPUTE + LIB_PLOT + [VALIDATION_PY, READINGS_PY],
+        lib=LIB_COMPUTE + LIB_PLOT + VALIDATION_LIB + READINGS_LIB,
     output:
         scan="results/readings/scan.csv",
         scores="results/readings/scores.csv",

@@ -1,4 +1,4 @@
-# The paper's claims (data/targets/claims.csv) against our results (railride.validation) at the
+# The paper's claims (data/targets/claims.csv) against our results (railride.replication.claims) at the
 # pipeline's inputs and at the default reading of the readings scan: results/validation.csv,
 # results/validation.md (with the scan's section) and results/validation.html.
 
@@ -12,7 +12,7 @@ rule validation:
         claims="data/targets/claims.csv",
         scan=rules.readings.output.scan,
         summary=rules.readings.output.summary,
-        lib=LIB_COMPUTE + [VALIDATION_PY, READINGS_PY],
+        lib=LIB_COMPUTE + VALIDATION_LIB + READINGS_LIB,
     output:
         csv="results/validation.csv",
         md=report(

@@ -221,7 +221,7 @@ properties:
           step_kmh: {type: number, exclusiveMinimum: 0, maximum: 50}
 
   readings:
-    description: the readings scan (factors and levels are declared in railride.readings)
+    description: the readings scan (factors and levels are declared in railride.replication.readings)
     type: object
     additionalProperties: false
     required: [y_scan]
@@ -237,9 +237,9 @@ properties:
           step_m: {type: number, exclusiveMinimum: 0, maximum: 5}
       figures_at:
         description: >-
-          the reading the figures, Table 3 and Fig. 16 are computed at (railride.readings.parse_reading):
+          the reading the figures, Table 3 and Fig. 16 are computed at (railride.replication.readings.parse_reading):
           null = the configured files as they are; default; pipeline; or {factor: level}
-          (the levels are checked against railride.readings.FACTORS when the Snakefile loads)
+          (the levels are checked against railride.replication.readings.FACTORS when the Snakefile loads)
         anyOf:
           - {type: "null"}
           - {enum: [default, pipeline]}

@@ -1,7 +1,7 @@
 """Helpers shared by the workflow scripts: loading the inputs, logging, atomic writes.
 
 Imported by the scripts (Snakemake puts this folder on ``sys.path``). The computations live in
-:mod:`railride.figures`, the drawing in :mod:`railride.plots`; this module only does file IO.
+:mod:`railride.replication.figures`, the drawing in :mod:`railride.replication.plots`; this module only does file IO.
 Every output goes through :mod:`railride.io` (the CLI's writer too): atomic, and a rerun
 deletes the temporary files a killed job left behind.
 """
@@ -47,17 +47,17 @@ def start_log(snakemake) -> logging.Logger:
 
 
 def _reading_inputs(snakemake):
-    """The :class:`railride.readings.ReadingInputs` of the rule's ``reading`` param (config
+    """The :class:`railride.replication.readings.ReadingInputs` of the rule's ``reading`` param (config
     ``readings.figures_at``), or None when the rule has none or it is null."""
     levels = getattr(snakemake.params, "reading", None)
     if levels is None:
         return None
-    from railride import readings
     from railride.parameters import load_points, load_vehicle
+    from railride.replication import readings as R
 
     vehicle = load_vehicle(snakemake.input.vehicle, snakemake.input.modes)
     points = load_points(snakemake.input.points, vehicle)
-    return readings.reading_inputs(readings.Reading(**levels), vehicle, points)
+    return R.reading_inputs(R.Reading(**levels), vehicle, points)
 
 
 def load_vehicle_points(snakemake):
@@ -87,9 +87,9 @@ def mark_reading(fig, snakemake) -> None:
     levels = getattr(snakemake.params, "reading", None)
     if levels is None:
         return
-    from railride import readings
+    from railride.replication import readings as R
 
-    base = readings.PIPELINE_READING.as_dict()
+    base = R.PIPELINE_READING.as_dict()
     away = [f"{k}={v}" for k, v in levels.items() if base[k] != v]
     text = "at reading: " + (", ".join(away) if away else "the pipeline's inputs")
     engine = fig.get_layout_engine()
@@ -111,8 +111,8 @@ def mark_reading(fig, snakemake) -> None:
 
 
 def load_setup(snakemake):
-    """The :class:`railride.figures.Setup` from the rule's inputs and params."""
-    from railride.figures import Setup
+    """The :class:`railride.replication.figures.Setup` from the rule's inputs and params."""
+    from railride.replication.figures import Setup
 
     vehicle, points = load_vehicle_points(snakemake)
     grid = snakemake.params.grid

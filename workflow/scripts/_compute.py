@@ -1,4 +1,4 @@
-"""Compute the tidy data of one figure or table with railride.figures (no plotting).
+"""Compute the tidy data of one figure or table with railride.replication.figures (no plotting).
 
 ``compute(sm, name)`` reads the rule's inputs (vehicle, modes, points; ``sweeps`` for Figs.
 12-15; ``claims`` where the paper's statements are marked; ``errata``, the Markdown of the
@@ -13,7 +13,9 @@ import logging
 import pandas as pd
 from _common import load_setup, load_spectrum, load_vehicle_points
 
-from railride import figures as F
+from railride.model import VARIANTS
+from railride.replication import figures as F
+from railride.ride import speed_grid
 
 _CACHE: dict = {}
 
@@ -56,7 +58,7 @@ def compute(sm, name):
 
     if name == "ride_sweeps":
         s = o["speeds"]
-        speeds = F.speed_grid(s["min_m_s"], s["max_m_s"], s["step_m_s"], s["include_m_s"])
+        speeds = speed_grid(s["min_m_s"], s["max_m_s"], s["step_m_s"], s["include_m_s"])
         log.info(
             "ride sweeps: %d speeds %.6g-%.6g m/s, definition %s",
             speeds.size,
@@ -70,7 +72,7 @@ def compute(sm, name):
         data = F.select_sweeps(sweeps(), o["points"], ["flexible", "rigid"], coherences)
         return {"data": data, **out}
     if name == "fig14":
-        return {"data": F.select_sweeps(sweeps(), [o["point"]], list(F.VARIANTS), [coh]), **out}
+        return {"data": F.select_sweeps(sweeps(), [o["point"]], list(VARIANTS), [coh]), **out}
     if name == "fig09":
         data = F.coherence_curves(load_spectrum(sm), o["v_kmh"], band(o), o["n_points"])
         return {"data": data, **out}

@@ -73,7 +73,7 @@ def _max_speeds() -> int:
 
 
 def _sweep_speeds(config: Mapping) -> list[float]:
-    """The speeds of the ride sweeps (m/s), as railride.figures.speed_grid makes them."""
+    """The speeds of the ride sweeps (m/s), as railride.ride.speed_grid makes them."""
     s = config["ride"]["speeds"]
     lo, hi, step = s["min_m_s"], s["max_m_s"], s["step_m_s"]
     if not lo < hi:
@@ -183,8 +183,8 @@ def figures_settings(config: Mapping) -> tuple[dict | None, str, dict]:
     """The reading the figures are computed at, and the ride index and sweep settings it implies.
 
     ``readings.figures_at`` (null, ``default``, ``pipeline`` or ``{factor: level}``) is parsed by
-    :func:`railride.readings.parse_reading`. With a reading, the figures' ride index is the
-    reading's (:data:`railride.readings.RIDE_DEFINITION_OF`) and the sweep's speed step the
+    :func:`railride.replication.readings.parse_reading`. With a reading, the figures' ride index is the
+    reading's (:data:`railride.replication.readings.RIDE_DEFINITION_OF`) and the sweep's speed step the
     reading's when ``figures_at`` is a name or names ``speed_step_m_s``; the vehicle, points and
     spectrum are applied by the jobs (workflow/scripts/_common.py). Without one, the config's
     ``ride_index`` and ``ride`` as they are.
@@ -204,12 +204,12 @@ def figures_settings(config: Mapping) -> tuple[dict | None, str, dict]:
     ride = dict(config["ride"])
     if spec is None:
         return None, config["ride_index"], ride
-    from railride import readings
+    from railride.replication import readings as R
 
     try:
-        reading = readings.parse_reading(spec, "readings.figures_at")
+        reading = R.parse_reading(spec, "readings.figures_at")
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"config key {exc}") from None
     if isinstance(spec, str) or "speed_step_m_s" in spec:
         ride["speeds"] = {**ride["speeds"], "step_m_s": reading.value("speed_step_m_s")}
-    return reading.as_dict(), readings.RIDE_DEFINITION_OF[reading.ride_index], ride
+    return reading.as_dict(), R.RIDE_DEFINITION_OF[reading.ride_index], ride

@@ -1,4 +1,4 @@
-"""Draw one figure from its tidy frames (railride.plots) and save it as PNG and PDF.
+"""Draw one figure from its tidy frames (railride.replication.plots) and save it as PNG and PDF.
 
 The style is the rule's ``style`` input (workflow/matplotlibrc); both files come from the same
 Figure. Params: ``marks_kmh`` (speeds marked on Figs. 12-15). Frames: ``data`` (the curves),
@@ -11,7 +11,7 @@ import logging
 import matplotlib
 from _common import mark_reading, save_figure
 
-from railride import plots as P
+from railride.replication import plots as P
 
 
 def _figure(name, frames, marks):

@@ -1,6 +1,6 @@
 """Figures and tables: for each name in the ``figures`` param, compute its tidy data
-(railride.figures), write every data output (``{name}_data``, ``{name}_modes``, ...) and, for a
-figure, draw it (railride.plots, style = the ``style`` input) and save PNG and PDF from the
+(railride.replication.figures), write every data output (``{name}_data``, ``{name}_modes``, ...) and, for a
+figure, draw it (railride.replication.plots, style = the ``style`` input) and save PNG and PDF from the
 same Figure. One process serves all the names of its rule: a batch of figures pays the
 interpreter start and the imports once.
 

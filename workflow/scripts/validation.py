@@ -1,4 +1,4 @@
-"""The paper's claims against our results: railride.validation.evaluate_claims.
+"""The paper's claims against our results: railride.replication.claims.evaluate_claims.
 
 Evaluates every claim at the pipeline's inputs (the workflow's config translated to the keys
 ``evaluate_claims`` knows), adds each claim's outcome at the default reading of the readings
@@ -8,9 +8,11 @@ scan (results/readings/scan.csv) and writes results/validation.csv, results/vali
 
 from _common import start_log, write_csv, write_text
 
-from railride import readings as R
-from railride.figures import speed_grid
-from railride.validation import evaluate_claims, render_html, render_markdown
+from railride.replication import readings as R
+from railride.replication import scan as S
+from railride.replication.claims import evaluate_claims
+from railride.replication.report import render_html, render_markdown
+from railride.ride import speed_grid
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = start_log(sm)
@@ -25,8 +27,8 @@ claims_config = {
     "speeds_m_s": speed_grid(s["min_m_s"], s["max_m_s"], s["step_m_s"], s["include_m_s"]).tolist(),
 }
 frame = evaluate_claims(claims_config, sm.input.claims)
-scan = R.read_scan(sm.input.scan)
-default, _ = R.choose_default(scan)
+scan = S.read_scan(sm.input.scan)
+default, _ = S.choose_default(scan)
 at = scan[scan["reading"] == R.all_readings().index(default)].set_index("id")
 frame["default_value"] = frame["id"].map(at["value"])
 frame["default_status"] = frame["id"].map(at["pass"]).map({True: "pass", False: "fail"})

@@ -1,4 +1,4 @@
-"""The landing page's verdict table (railride.report.verdict_table) from results/validation.csv
+"""The landing page's verdict table (railride.replication.report.verdict_table) from results/validation.csv
 (and the claims table, for the quantity each claim compares).
 
 Written to ``results/report/verdict.csv``; workflow/report/workflow.rst renders it.
@@ -8,7 +8,7 @@ from _common import start_log, write_csv  # noqa: I001  (sets BLAS threads first
 
 import pandas as pd
 
-from railride.report import verdict_table
+from railride.replication.report import verdict_table
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = start_log(sm)

@@ -1,6 +1,6 @@
-"""The declared readings and their joint scan (railride.readings).
+"""The declared readings and their joint scan (railride.replication.readings).
 
-Oracles: the library's direct path (railride.validation.Context: ride_sweep and output_psd per
+Oracles: the library's direct path (railride.replication.context.Context: ride_sweep and output_psd per
 request) for the bank's shared frequency responses; the engine's contraction
 (railride.response.band_integrals_by_coherence) for the local component integrals; the
 paper's Eq. 21 taken literally (H* S H^T with Eq. 28's phases, evaluated by the textbook
@@ -16,11 +16,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railride import readings as R
 from railride import track
 from railride.frf import omega, receptance
 from railride.model import build_model
 from railride.parameters import load_vehicle
+from railride.replication import bank as B
+from railride.replication import context as C
+from railride.replication import readings as R
+from railride.replication import scan as S
+from railride.replication.claims import check_claim, load_claims
+from railride.replication.context import V_WORST, Context
 from railride.response import (
     averaging_frequencies,
     band_integrals_by_coherence,
@@ -29,7 +34,6 @@ from railride.response import (
     wheel_transfer,
 )
 from railride.ride import ride_grid, ride_index_weight
-from railride.validation import V_WORST, Context, check_claim, load_claims
 
 CLAIMS = load_claims()
 
@@ -46,12 +50,12 @@ REDUCED = [
 
 @pytest.fixture(scope="module")
 def bank():
-    return R.Bank.from_files(readings=REDUCED + [R.PIPELINE_READING])
+    return B.Bank.from_files(readings=REDUCED + [R.PIPELINE_READING])
 
 
 @pytest.fixture(scope="module")
 def reduced_scan(bank):
-    return R.scan(bank, CLAIMS, REDUCED)
+    return S.scan(bank, CLAIMS, REDUCED)
 
 
 # ---------------------------------------------------------------------------- the levels table
@@ -93,7 +97,7 @@ def test_reading_spectra_are_the_library_spectra():
 def test_component_integrals_are_the_engines_band_integrals():
     # Oracle: band_integrals_by_coherence (grouped wheelset distances, one spectrum and weight
     # per call); here every coherence model is rebuilt from the four component integrals.
-    v = load_vehicle(R.VEHICLE_CSV)
+    v = load_vehicle(C.VEHICLE_CSV)
     m = build_model(v)
     g = ride_grid(m, 0.1, 100.0, v_min_m_s=40.0)
     rows = {"C0": m.body_vector(21.0, 0.0), "C1": m.body_vector(21.0, 1.0)}
@@ -101,7 +105,7 @@ def test_component_integrals_are_the_engines_band_integrals():
     speeds = np.array([40.0, 61.5, 83.0])
     spectra = [track.fra_class(6), track.paper_table1()]
     weights = np.stack([ride_index_weight(d, g.f_hz) for d in ("wb_rms", "band_rms_4_20")], 1)
-    comps = R.component_integrals([wt], g, spectra, speeds, weights, [(0, 0), (1, 1)])[0]
+    comps = B.component_integrals([wt], g, spectra, speeds, weights, [(0, 0), (1, 1)])[0]
     for s, spec in enumerate(spectra):
         for k, d in enumerate(("wb_rms", "band_rms_4_20")):
             ref = band_integrals_by_coherence(
@@ -122,7 +126,7 @@ def test_a_reading_equals_the_direct_evaluation_of_its_inputs(bank):
     # computed directly (ride_sweep per body, output_psd per request, each body on its own
     # grid); the bank integrates every sweep body on one grid refined at all their poles.
     reading = R.PIPELINE_READING.replace(speed_step_m_s="1")
-    view = R.ReadingContext(bank, reading)
+    view = S.ReadingContext(bank, reading)
     ctx = Context(speeds_m_s=view.speeds_m_s)
     for _, row in CLAIMS.iterrows():
         ours, ok_ours = check_claim(row, view)
@@ -136,7 +140,7 @@ def test_a_reading_equals_the_direct_evaluation_of_its_inputs(bank):
 def test_side_wall_y_is_a_quadratic_of_one_contraction(bank):
     # Oracle: the direct path with the side-wall points moved to y = 1.3 m (not a level).
     reading = R.PIPELINE_READING.replace(speed_step_m_s="1")
-    view = R.ReadingContext(bank, reading)
+    view = S.ReadingContext(bank, reading)
     view.set_side_wall_y(1.3)
     ctx = Context(
         speeds_m_s=view.speeds_m_s,
@@ -152,7 +156,7 @@ def test_side_wall_y_is_a_quadratic_of_one_contraction(bank):
 
 # ---------------------------------------------------------------------------- direction of travel
 def _asymmetric_vehicle():
-    v = load_vehicle(R.VEHICLE_CSV)
+    v = load_vehicle(C.VEHICLE_CSV)
     return replace(v, Lc=11.6, Lf=20.4, Lr=3.1)  # not fore-aft symmetric
 
 
@@ -184,7 +188,7 @@ def test_a_trailing_reading_is_the_leading_one_with_mirrored_points(bank):
     # Oracle: the direct path (Context) with every point moved to L - x: for the paper's
     # fore-aft symmetric car the mirrored vehicle is the vehicle itself.
     reading = R.PIPELINE_READING.replace(speed_step_m_s="1", direction="trailing")
-    view = R.ReadingContext(bank, reading)
+    view = S.ReadingContext(bank, reading)
     base = bank.points
     L = bank.vehicle.L
     moved = {f"{k}.x_m": L - p.x_m for k, p in base.items()}
@@ -195,7 +199,7 @@ def test_a_trailing_reading_is_the_leading_one_with_mirrored_points(bank):
     _, a = view.psd("flexible")
     _, b = ctx.psd("flexible")
     np.testing.assert_allclose(a["C"], b["C"], rtol=1e-9)
-    lead = R.ReadingContext(bank, R.PIPELINE_READING.replace(speed_step_m_s="1"))
+    lead = S.ReadingContext(bank, R.PIPELINE_READING.replace(speed_step_m_s="1"))
     r = view.sweep("flexible")["E"] / lead.sweep("flexible")["E"]
     assert r[np.argmin(np.abs(view.speeds_m_s - V_WORST))] < 0.95  # errata E5: not symmetric
 
@@ -238,19 +242,19 @@ def test_choice_rule_most_independent_then_fewest_departures_then_table_order():
     c = R.Reading(direction="trailing")  # 1 departure, later in the table than b
     d = R.Reading()
     frame = _synthetic([(a, 3), (b, 3), (c, 3), (d, 2)], [0.0, 0.5, 0.5, 0.0])
-    chosen, info = R.choose_default(frame)
+    chosen, info = S.choose_default(frame)
     assert chosen == b and info["tied_on_independent"] == 3 and info["tied_after_departures"] == 2
     # the identification claims never enter: their errors and verdicts can be anything
     for errs in ([9.0, 9.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [1.0, 2.0, 3.0, 4.0]):
-        assert R.choose_default(_synthetic([(a, 3), (b, 3), (c, 3), (d, 2)], errs))[0] == b
+        assert S.choose_default(_synthetic([(a, 3), (b, 3), (c, 3), (d, 2)], errs))[0] == b
     # while one more independent pass does change it
-    assert R.choose_default(_synthetic([(a, 3), (b, 3), (c, 3), (d, 3)], [0] * 4))[0] == d
+    assert S.choose_default(_synthetic([(a, 3), (b, 3), (c, 3), (d, 3)], [0] * 4))[0] == d
 
 
 def test_identification_values_do_not_move_the_default(bank, reduced_scan):
     # Oracle: the same reduced scan with the identification claims' paper values halved and
     # doubled: their pass/fail and errors change, the default and its independent score do not.
-    chosen, info = R.choose_default(reduced_scan)
+    chosen, info = S.choose_default(reduced_scan)
     ident = CLAIMS["role"] == "identification"
     for factor in (0.5, 2.0):
         changed = CLAIMS.copy()
@@ -258,18 +262,18 @@ def test_identification_values_do_not_move_the_default(bank, reduced_scan):
             ";".join(str(float(x) * factor) for x in str(v).split(";"))
             for v in changed.loc[ident, "paper_value"]
         ]
-        scan2 = R.scan(bank, changed, REDUCED)
+        scan2 = S.scan(bank, changed, REDUCED)
         ident_rows = scan2["role"] == "identification"
         assert not scan2.loc[ident_rows, "error"].equals(reduced_scan.loc[ident_rows, "error"])
-        assert R.choose_default(scan2) == (chosen, info)
-    without = R.scan(bank, CLAIMS[~ident], REDUCED)
-    assert R.choose_default(without)[0] == chosen
+        assert S.choose_default(scan2) == (chosen, info)
+    without = S.scan(bank, CLAIMS[~ident], REDUCED)
+    assert S.choose_default(without)[0] == chosen
 
 
 def test_verdict_classes_of_a_reduced_scan_agree_with_the_table(reduced_scan):
     # Oracle: the table's classes from the full scan. A robust claim passes in every reading of
     # any sub-scan, an irreconcilable one in none; a reading-dependent one may do either here.
-    vc = R.verdict_classes(reduced_scan).set_index("id")
+    vc = S.verdict_classes(reduced_scan).set_index("id")
     table = CLAIMS.set_index("id")["verdict"]
     for cid, cls in table.items():
         if cls == "robust":
@@ -298,7 +302,7 @@ def test_verdict_classes_describe_the_passing_readings():
                     "error": 0.0,
                 }
             )
-    vc = R.verdict_classes(pd.DataFrame(rows)).set_index("id")
+    vc = S.verdict_classes(pd.DataFrame(rows)).set_index("id")
     assert vc.at["always", "verdict"] == "robust" and vc.at["never", "verdict"] == "irreconcilable"
     assert vc.at["only_b", "verdict"] == "reading-dependent"
     assert (
@@ -332,7 +336,7 @@ def test_D2_a_common_channel_mode_is_most_visible_with_correlated_rails(bank):
     # (a mediant): 'not relevant with correlated rails' and 'significant with the others'
     # (fig11_b2_*) exclude each other.
     for reading in (R.DEFAULT_READING, R.PIPELINE_READING):
-        ctx = R.ReadingContext(bank, reading)
+        ctx = S.ReadingContext(bank, reading)
         _, corr = ctx.psd("flexible", "correlated")
         corr0 = ctx.psd("without_second_bending", "correlated")[1]
         rc = {p: corr[p] / corr0[p] for p in "DF"}
@@ -349,7 +353,7 @@ def test_D3_E_ratio_is_bounded_by_F_ratio_times_the_roll_at_F(bank):
     # Oracle: the side-wall inequality I(F, flexible) >= I(E, flexible) (D1) and rigid F
     # without roll = rigid E (the same output row): E ratio = I_Ef/I_Er <= (I_Ff/I_Fr)(I_Fr/I_Er).
     for reading in REDUCED:
-        ctx = R.ReadingContext(bank, reading)
+        ctx = S.ReadingContext(bank, reading)
         i = np.argmin(np.abs(ctx.speeds_m_s - V_WORST))
         ef, er = ctx.sweep("flexible")["E"][i], ctx.sweep("rigid")["E"][i]
         ff, fr = ctx.sweep("flexible")["F"][i], ctx.sweep("rigid")["F"][i]
@@ -386,7 +390,7 @@ def test_D5_fig15_orderings_are_signs_of_component_integrals(bank):
     # (C) and difference (D) channel integrals of the vertical (v) and cross-level (c) spectra:
     # correlated - partial = Cc - Dc, uncorrelated - partial = (Cc + Dv - Cv - Dc)/2.
     reading = R.DEFAULT_READING.replace(ride_index="ms_4_20")  # the index is the mean square
-    ctx = R.ReadingContext(bank, reading)
+    ctx = S.ReadingContext(bank, reading)
     comps = bank.sweeps(ctx.vehicle, "flexible")[ctx._iv][..., ctx._weight]
     for p in "DF":
         pt = ctx.points[p]
@@ -409,9 +413,9 @@ def test_D5_fig15_orderings_are_signs_of_component_integrals(bank):
 def test_scan_memo_reuses_only_what_a_claim_depends_on(bank):
     # Oracle: the scan without memo (every claim recomputed in every reading).
     readings = REDUCED[:4]
-    memo = R._Memo()
-    with_memo = R.scan(bank, CLAIMS, readings, memo=memo)
-    plain = pd.DataFrame([row for r in readings for row in R.evaluate_reading(bank, r, CLAIMS)])
+    memo = S._Memo()
+    with_memo = S.scan(bank, CLAIMS, readings, memo=memo)
+    plain = pd.DataFrame([row for r in readings for row in S.evaluate_reading(bank, r, CLAIMS)])
     assert memo.hits > 0
     assert list(with_memo["value"]) == list(plain["value"])
     assert list(with_memo["pass"]) == list(plain["pass"])
@@ -419,7 +423,7 @@ def test_scan_memo_reuses_only_what_a_claim_depends_on(bank):
 
 def test_errata_documents_every_declared_level():
     # Oracle: docs/errata.md's table of readings, one row per level of LEVELS.
-    text = (Path(__file__).resolve().parents[1] / "docs/errata.md").read_text(encoding="utf-8")
+    text = (Path(__file__).resolve().parents[2] / "docs/errata.md").read_text(encoding="utf-8")
     for lv in R.LEVELS:
         assert f"| `{lv.factor}` | `{lv.name}` |" in text, (lv.factor, lv.name)
 
@@ -448,10 +452,10 @@ def test_the_pipeline_reading_is_the_shipped_files_exactly():
     from railride.parameters import load_points
 
     config = yaml.safe_load(
-        (Path(__file__).resolve().parents[1] / "config/config.yaml").read_text()
+        (Path(__file__).resolve().parents[2] / "config/config.yaml").read_text()
     )
-    v = load_vehicle(R.VEHICLE_CSV)
-    pts = load_points(R.POINTS_CSV, v)
+    v = load_vehicle(C.VEHICLE_CSV)
+    pts = load_points(C.POINTS_CSV, v)
     at = R.reading_inputs(R.PIPELINE_READING, v, pts)
     for f in fields(v):
         if f.name != "source":  # the text saying where the values came from
@@ -486,7 +490,7 @@ def test_the_workflow_at_the_default_reading_reproduces_the_scan(bank, tmp_path)
     import subprocess
     import sys
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     tree = tmp_path / "wf"
     tree.mkdir()
     ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", ".snakemake", "results")
@@ -501,7 +505,7 @@ def test_the_workflow_at_the_default_reading_reproduces_the_scan(bank, tmp_path)
     assert proc.returncode == 0, proc.stderr[-3000:]
     got = pd.read_csv(tree / out)
     assert set(got["definition"]) == {"band_rms_4_20"}
-    ctx = R.ReadingContext(bank, R.DEFAULT_READING)
+    ctx = S.ReadingContext(bank, R.DEFAULT_READING)
     assert sorted(set(got["v_m_s"])) == list(ctx.speeds_m_s)  # the reading's 1 m/s grid
     compared = 0
     for body in ("flexible", "rigid", "bending_only", "rigid_no_roll"):

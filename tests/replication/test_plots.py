@@ -1,4 +1,4 @@
-"""What the figures show (railride.plots) and the marks drawn on them (railride.figures).
+"""What the figures show (railride.replication.plots) and the marks drawn on them (railride.replication.figures).
 
 Oracles: the vehicle's modes file and an independent call of railride.frf.modes (mode lines),
 the plotted data themselves (computed peaks), the closed form of the rail coherence (Eqs. 25,
@@ -16,14 +16,14 @@ import pytest
 from matplotlib.colors import to_hex
 from matplotlib.figure import Figure
 
-from railride import figures as F
-from railride import plots as P
 from railride import track as trk
 from railride.frf import modes as frf_modes
 from railride.model import build_model
-from railride.ride import DEFINITIONS
+from railride.replication import figures as F
+from railride.replication import plots as P
+from railride.ride import DEFINITIONS, speed_grid
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CLAIMS = pd.read_csv(ROOT / "data" / "targets" / "claims.csv", keep_default_na=False)
 BAND = (1.0, 20.0)
 
@@ -148,7 +148,7 @@ def test_fig11_has_linear_and_log_panels(setup, car_modes):
 
 @pytest.fixture(scope="module")
 def sweep(setup):
-    speeds = F.speed_grid(80.0, 86.0, 3.0, [83.0])
+    speeds = speed_grid(80.0, 86.0, 3.0, [83.0])
     return F.ride_sweeps(
         setup, speeds, "wb_rms", variants=("flexible", "rigid"), coherences=("partial",)
     )

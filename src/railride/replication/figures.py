@@ -3,7 +3,8 @@
 Pure functions: they take already-loaded objects (a :class:`Setup` holding the vehicle, its
 floor points and the track spectrum) and plain numbers, never read or write files and never
 plot. The workflow (``workflow/scripts/``) loads the inputs, calls one function per figure,
-writes the frame to ``results/data/figNN.csv`` and hands it to :mod:`railride.plots`.
+writes the frame to ``results/data/figNN.csv`` and hands it to
+:mod:`railride.replication.plots`.
 
 Column names carry their units: ``f_hz``, ``v_kmh``, ``v_m_s``, ``psd_m2_s4_per_hz``
 (vertical acceleration PSD, (m/s^2)^2/Hz), ``psd_rad2_s4_per_hz`` (roll acceleration PSD,
@@ -32,32 +33,27 @@ Figure map (paper Sec. 4):
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from . import track as trk
-from .frf import PoleResidue
-from .frf import modes as model_modes
-from .grid import FrequencyGrid, peak_grid
-from .model import BODY_PARTS, Model, build_model
-from .parameters import FloorPoint, Vehicle
-from .report import markdown_table
-from .response import averaging_frequencies, output_psd, wheel_transfer
-from .ride import band_limits_hz, ride_grid, ride_sweep
+from .. import track as trk
+from ..frf import modes as model_modes
+from ..model import VARIANTS, Model, build_variant
+from ..parameters import FloorPoint, Vehicle
+from ..report import markdown_table
+from ..response import averaging_frequencies, output_psd, wheel_transfer
+from ..ride import frequency_grid, ride_grid, ride_sweep
+from ..units import KMH_PER_M_S
 
 __all__ = [
     "COHERENCES",
-    "KMH_PER_M_S",
-    "VARIANTS",
     "Setup",
     "averaging_table",
-    "build_variant",
     "car_body_modes",
     "coherence_curves",
-    "frequency_grid",
     "layout",
     "paper_statements",
     "paper_values",
@@ -68,27 +64,18 @@ __all__ = [
     "ride_sweeps",
     "roll_psd_coherence",
     "select_sweeps",
-    "speed_grid",
     "table3",
     "table3_markdown",
 ]
 
-#: km/h per m/s.
-KMH_PER_M_S = 3.6
 
 #: The three rail-coherence models of Sec. 4.2, in the order they are plotted.
 COHERENCES: tuple[str, ...] = trk.COHERENCE_MODELS
 
-#: Car-body model variants: (n_bending, n_torsion, parts of the floor-point motion).
-#: ``None`` means all the modes the vehicle lists. Fig. 14 uses all four.
-VARIANTS: dict[str, tuple[int | None, int | None, tuple[str, ...]]] = {
-    "flexible": (None, None, BODY_PARTS),
-    "rigid": (0, 0, BODY_PARTS),
-    "rigid_no_roll": (0, 0, tuple(p for p in BODY_PARTS if p != "roll")),
-    "bending_only": (None, 0, BODY_PARTS),
-}
 
 PSD_VERTICAL = "psd_m2_s4_per_hz"
+
+
 PSD_ROLL = "psd_rad2_s4_per_hz"
 
 
@@ -132,98 +119,6 @@ class Setup:
             return self.points[name]
         except KeyError:
             raise ValueError(f"point = {name!r}: expected one of {sorted(self.points)}") from None
-
-
-# ---------------------------------------------------------------------------- building blocks
-def build_variant(vehicle: Vehicle, variant: str) -> tuple[Model, tuple[str, ...]]:
-    """The model and the floor-motion parts of a variant of :data:`VARIANTS`.
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-        The vehicle.
-    variant : str
-        A key of :data:`VARIANTS` (``flexible``, ``rigid``, ``rigid_no_roll``, ``bending_only``).
-
-    Returns
-    -------
-    (Model, tuple of str)
-        The model and the parts of :data:`railride.model.BODY_PARTS` its floor motion includes.
-
-    Raises
-    ------
-    ValueError
-        For an unknown variant.
-    """
-    try:
-        nb, nt, parts = VARIANTS[variant]
-    except KeyError:
-        raise ValueError(f"variant = {variant!r}: expected one of {sorted(VARIANTS)}") from None
-    return build_model(vehicle, nb, nt), parts
-
-
-def frequency_grid(
-    models: Iterable[Model], f_min_hz: float, f_max_hz: float, **options: object
-) -> FrequencyGrid:
-    """A :func:`~railride.grid.peak_grid` refined around the poles of all ``models``.
-
-    Every ride-index band limit is a panel edge.
-
-    Parameters
-    ----------
-    models : iterable of Model
-        The models whose poles refine the grid.
-    f_min_hz, f_max_hz : float
-        Band, Hz.
-    **options : object
-        Further options of :func:`railride.grid.peak_grid` (``max_panel_hz``, ``order``, ...).
-
-    Returns
-    -------
-    FrequencyGrid
-    """
-    poles = np.concatenate([PoleResidue.from_model(m).poles for m in models])
-    # every ride-index band limit is a panel edge (a jump inside a Gauss panel costs ~1e-3)
-    return peak_grid(f_min_hz, f_max_hz, poles, breakpoints=band_limits_hz(), **options)
-
-
-def speed_grid(
-    min_m_s: float, max_m_s: float, step_m_s: float, include_m_s: Sequence[float] = ()
-) -> np.ndarray:
-    """Speeds ``min, min + step, ..., max`` plus ``include_m_s``, sorted and unique.
-
-    The grid points are ``min + k * step`` (no accumulated round-off), so with a step that
-    divides ``x - min`` a speed ``x`` such as 83 m/s (298.8 km/h) is hit exactly.
-
-    Parameters
-    ----------
-    min_m_s, max_m_s : float
-        First and last speed, m/s (0 < min < max).
-    step_m_s : float
-        Step, m/s (> 0).
-    include_m_s : sequence of float
-        Further speeds, m/s (> 0), e.g. a speed the paper quotes.
-
-    Returns
-    -------
-    ndarray
-        The speeds, m/s, increasing.
-
-    Raises
-    ------
-    ValueError
-        For a bad range or step, or included speeds that are not finite and > 0.
-    """
-    if not (0 < min_m_s < max_m_s and step_m_s > 0):
-        raise ValueError(
-            f"speeds = ({min_m_s!r}, {max_m_s!r}, step {step_m_s!r}) m/s: expected 0 < min < max, step > 0"
-        )
-    n = int(np.floor((max_m_s - min_m_s) / step_m_s + 1e-9)) + 1
-    v = min_m_s + step_m_s * np.arange(n)
-    extra = np.asarray(list(include_m_s), dtype=float)
-    if extra.size and (np.any(extra <= 0) or not np.all(np.isfinite(extra))):
-        raise ValueError(f"include_m_s = {list(include_m_s)!r}: expected finite speeds > 0")
-    return np.unique(np.concatenate([v, extra]))
 
 
 def _kmh_to_m_s(v_kmh: float) -> float:
@@ -824,7 +719,7 @@ def paper_statements(claims: pd.DataFrame, ids: Sequence[str]) -> pd.DataFrame:
     Parameters
     ----------
     claims : DataFrame
-        The claims table (:func:`railride.validation.load_claims`).
+        The claims table (:func:`railride.replication.claims.load_claims`).
     ids : sequence of str
         Claim ids, in the order wanted.
 
@@ -850,7 +745,7 @@ def paper_values(claims: pd.DataFrame, marks: Sequence[Mapping]) -> pd.DataFrame
     Parameters
     ----------
     claims : DataFrame
-        The claims table (:func:`railride.validation.load_claims`).
+        The claims table (:func:`railride.replication.claims.load_claims`).
     marks : sequence of mapping
         Each names a claim (``claim``) and where the paper quotes it (``point``, ``body``,
         ``v_kmh`` in km/h); the value is the claim's ``paper_value``, which must be one number.

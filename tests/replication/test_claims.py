@@ -1,12 +1,12 @@
 """Numeric checkpoints: one test per statement of the paper (data/targets/claims.csv), at the
-default reading of the readings scan (railride.readings.DEFAULT_READING).
+default reading of the readings scan (railride.replication.readings.DEFAULT_READING).
 
 Oracle: the number or statement in the paper, with the tolerance and its reason from the
 claims table. A claim the model does not reproduce at the default reading is
 xfail(strict=True) with the reason from the table (and docs/errata.md), so it turns red the day
 it starts to pass unnoticed. Whether the default reading is the rule's choice and whether each
 claim's verdict class holds over all readings is checked by the workflow's full scan
-(railride.readings.check_against_table); tests/test_readings.py checks the rule and the
+(railride.replication.scan.check_against_table); tests/replication/test_readings.py checks the rule and the
 derivations on reduced scans."""
 
 import csv
@@ -14,17 +14,20 @@ from pathlib import Path
 
 import pytest
 
-from railride import readings as R
-from railride.validation import Context, check_claim, load_claims
+from railride.replication import bank as B
+from railride.replication import readings as R
+from railride.replication import scan as S
+from railride.replication.claims import check_claim, load_claims
+from railride.replication.context import Context
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CLAIMS = load_claims()
 
 
 @pytest.fixture(scope="module")
 def context():
-    bank = R.Bank.from_files(readings=[R.DEFAULT_READING])
-    return R.ReadingContext(bank, R.DEFAULT_READING)
+    bank = B.Bank.from_files(readings=[R.DEFAULT_READING])
+    return S.ReadingContext(bank, R.DEFAULT_READING)
 
 
 def _params():

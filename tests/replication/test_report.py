@@ -17,10 +17,11 @@ from types import SimpleNamespace
 import pandas as pd
 import pytest
 
-from railride.figures import table3, table3_markdown
-from railride.report import VERDICT_COLUMNS, markdown_page, verdict_table
+from railride.replication.figures import table3, table3_markdown
+from railride.replication.report import VERDICT_COLUMNS, verdict_table
+from railride.report import markdown_page
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CLAIMS = pd.read_csv(ROOT / "data" / "targets" / "claims.csv", keep_default_na=False)
 
 

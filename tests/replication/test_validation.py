@@ -1,4 +1,4 @@
-"""The claims machinery of railride.validation: comparisons, the reports, the context protocol.
+"""The claims machinery of railride.replication.claims: comparisons, the reports, the context protocol.
 
 Oracles: hand-worked comparisons for judge; an HTML parser (html.parser) for the HTML table;
 the claims table itself for the report's rows; and the speed and point each claim's statement
@@ -15,16 +15,11 @@ import pytest
 
 from railride import track
 from railride.model import build_model
+from railride.replication.claims import judge, load_claims
+from railride.replication.context import BODIES, Context
+from railride.replication.measures import METHODS
+from railride.replication.report import render_html, render_markdown
 from railride.ride import PAPER_DEFINITION, ride_grid, ride_sweep
-from railride.validation import (
-    BODIES,
-    METHODS,
-    Context,
-    judge,
-    load_claims,
-    render_html,
-    render_markdown,
-)
 
 
 @pytest.mark.parametrize(
@@ -152,19 +147,18 @@ def test_worst_speed_claims_are_evaluated_at_the_stated_speed(vehicle, points):
 def test_the_configured_modes_file_is_used(tmp_path, monkeypatch):
     # Oracle: the mode table itself. A modes file with another name and another first bending
     # frequency must reach the claims' vehicle (it was silently replaced by <stem>_modes.csv).
-    from railride import validation
+    from railride.datafiles import data_path
+    from railride.replication import claims as CL
 
-    table = pd.read_csv(validation.data_path("vehicles/shinkansen100_modes.csv"))
+    table = pd.read_csv(data_path("vehicles/shinkansen100_modes.csv"))
     table.loc[(table["kind"] == "bending") & (table["order"] == 1), "f_hz"] = 9.22
     other = tmp_path / "my_modes.csv"
     table.to_csv(other, index=False)
     assert Context(modes_csv=other).vehicle.modes_of("bending")[0].f_hz == 9.22
     built = []
-    monkeypatch.setattr(
-        validation, "Context", lambda **kw: built.append(Context(**kw)) or built[-1]
-    )
+    monkeypatch.setattr(CL, "Context", lambda **kw: built.append(Context(**kw)) or built[-1])
     claims = load_claims()
     one = tmp_path / "claims.csv"
     claims[claims["id"] == "avg_bogie_300"].to_csv(one, index=False)
-    validation.evaluate_claims({"modes": str(other)}, claims_csv=one)
+    CL.evaluate_claims({"modes": str(other)}, claims_csv=one)
     assert built[0].vehicle.modes_of("bending")[0].f_hz == 9.22

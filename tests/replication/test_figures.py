@@ -1,4 +1,4 @@
-"""Figure data (railride.figures) and plots (railride.plots). Oracles: the paper's statements
+"""Figure data (railride.replication.figures) and plots (railride.replication.plots). Oracles: the paper's statements
 on each figure (Sec. 4), mode-shape nodes, the closed forms of the coherence models (Eqs. 25,
 27, 30-31) and of the averaging frequencies (Eqs. 32-33, the paper's quoted numbers)."""
 
@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from railride import figures as F
-from railride import plots as P
 from railride import track as trk
+from railride.model import VARIANTS
+from railride.replication import figures as F
+from railride.replication import plots as P
+from railride.ride import speed_grid
 
 SPEC = trk.paper_table1()
 
@@ -20,7 +22,7 @@ def setup(vehicle, points):
 
 @pytest.fixture(scope="module")
 def sweeps(setup):
-    speeds = F.speed_grid(25.0, 110.0, 5.0, [83.0])
+    speeds = speed_grid(25.0, 110.0, 5.0, [83.0])
     return F.ride_sweeps(setup, speeds)
 
 
@@ -32,7 +34,7 @@ def _near(frame, point, f0, col="psd_m2_s4_per_hz", **eq):
 
 
 def test_speed_grid_contains_worst_speed_and_paper_range():
-    v = F.speed_grid(25.0, 110.0, 0.25, [83.0])
+    v = speed_grid(25.0, 110.0, 0.25, [83.0])
     assert v.size >= 307 and v[0] == 25.0 and v[-1] == 110.0
     assert 83.0 in v and np.all(np.diff(v) > 0)
     assert 83.0 * 3.6 == pytest.approx(298.8)
@@ -90,9 +92,9 @@ def test_fig13_side_wall_at_least_centre_line_for_rigid_body(sweeps):
 
 
 def test_fig14_roll_raises_rigid_index_at_F(sweeps):
-    d = F.select_sweeps(sweeps, ["F"], list(F.VARIANTS), ["partial"])
+    d = F.select_sweeps(sweeps, ["F"], list(VARIANTS), ["partial"])
     wide = d.pivot(index="v_m_s", columns="body", values="index")
-    assert set(wide.columns) == set(F.VARIANTS)
+    assert set(wide.columns) == set(VARIANTS)
     assert np.all(wide["rigid"] >= wide["rigid_no_roll"])
 
 
@@ -170,7 +172,7 @@ def test_plots_draw_the_frames_numbers(setup, sweeps):
     roll = F.roll_psd_coherence(setup, "C", 300.0, (1.0, 20.0))
     pcoh = F.psd_coherence(setup, ["D", "F"], 300.0, (1.0, 20.0))
     r12 = F.select_sweeps(sweeps, ["A", "C"], ["flexible", "rigid"], ["partial"])
-    r14 = F.select_sweeps(sweeps, ["F"], list(F.VARIANTS), ["partial"])
+    r14 = F.select_sweeps(sweeps, ["F"], list(VARIANTS), ["partial"])
     r15 = F.select_sweeps(sweeps, ["D", "F"], ["flexible", "rigid"], list(F.COHERENCES))
     lay = F.layout(setup.vehicle, setup.points)
     cases = [

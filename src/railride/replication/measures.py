@@ -1,0 +1,507 @@
+"""The measures of the paper's claims: one function per ``method`` of ``data/targets/claims.csv``.
+
+Each ``m_<method>(ctx)`` computes our value of a claimed quantity from a claims context
+(:class:`railride.replication.context.ClaimContext`); :data:`METHODS` maps the method names of
+the claims table to them. The helpers locate modal peaks in frequency windows around the
+coupled modes (:func:`mode_frequency`) and form the ratios, fractions and rank correlations
+the claims compare.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import track
+from ..beam import bending_shape
+from ..response import averaging_frequencies
+from .context import COHERENCES, KMH, V_PSD, V_WORST
+
+__all__ = [
+    "METHODS",
+]
+
+
+# ---------------------------------------------------------------------------- helpers
+def _iv(ctx, v_m_s: float) -> int:
+    """Index of the claims' speed nearest ``v_m_s``."""
+    return int(np.argmin(np.abs(ctx.speeds_m_s - v_m_s)))
+
+
+def _kmh(ctx) -> np.ndarray:
+    return ctx.speeds_m_s * KMH
+
+
+def _window(f, lo, hi):
+    return (f >= lo) & (f <= hi)
+
+
+def _max_in(f, p, lo, hi) -> float:
+    return float(np.max(p[_window(f, lo, hi)]))
+
+
+def _max_ratio(f, num, den, lo, hi) -> float:
+    """Largest pointwise ratio num/den in [lo, hi] Hz (both on the same grid)."""
+    sel = _window(f, lo, hi)
+    return float(np.max(num[sel] / den[sel]))
+
+
+def _second_bending_hz(ctx) -> float:
+    return ctx.vehicle.modes_of("bending")[1].f_hz
+
+
+def _b2_window(ctx):
+    f2 = _second_bending_hz(ctx)  # the 2nd bending is barely shifted by the suspension
+    return f2 - 0.2, f2 + 0.2
+
+
+def _torsion_window(ctx):
+    f = ctx.mode_hz("1st torsion")  # coupled and damped: 13.6 Hz for the paper's car
+    return f - 0.8, f + 0.8
+
+
+def _b1_window(ctx):
+    f = ctx.mode_hz("1st bending")  # coupled and damped: 9.9 Hz
+    return f - 1.5, f + 1.5
+
+
+def _with_without(ctx, point, body_without, window, coherence="partial", quantity="vertical"):
+    f, a = ctx.psd("flexible", coherence, quantity=quantity)
+    _, b = ctx.psd(body_without, coherence, quantity=quantity)
+    return _max_ratio(f, a[point], b[point], *window)
+
+
+def _ratio(ctx, num, den, point, coherence="partial") -> np.ndarray:
+    return ctx.sweep(num, coherence)[point] / ctx.sweep(den, coherence)[point]
+
+
+def _local_maxima(y: np.ndarray) -> np.ndarray:
+    return np.flatnonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:])) + 1
+
+
+def _spread(ctx, body, point) -> np.ndarray:
+    vals = np.stack([ctx.sweep(body, c)[point] for c in COHERENCES])
+    return vals.max(axis=0) / vals.min(axis=0)
+
+
+# ---------------------------------------------------------------------------- methods: Sec. 4.1
+def m_bogie_base_300(ctx):
+    return averaging_frequencies(ctx.vehicle.bogie_spacing, V_PSD, 17.0).tolist()
+
+
+def m_wheel_base_300(ctx):
+    return averaging_frequencies(ctx.vehicle.wheelbase, V_PSD, 90.0).tolist()
+
+
+def m_wheel_base_gap_b2_300(ctx):
+    return float(averaging_frequencies(ctx.vehicle.wheelbase, V_PSD, 90.0)[0]) - (
+        _second_bending_hz(ctx)
+    )
+
+
+def m_first_bending_peak_A(ctx):
+    f, p = ctx.psd("flexible")
+    sel = _window(f, 7.0, 12.0)
+    return float(f[sel][np.argmax(p["A"][sel])])
+
+
+def m_second_bending_at_A(ctx):
+    return _with_without(ctx, "A", "without_second_bending", _b2_window(ctx))
+
+
+def m_second_bending_shape_at_centre(ctx):
+    L = ctx.vehicle.L
+    return float(abs(bending_shape(2, 0.5 * L, L)) / abs(bending_shape(2, 0.0, L)))
+
+
+def m_second_bending_at_C(ctx):
+    return _with_without(ctx, "C", "without_second_bending", _b2_window(ctx))
+
+
+def m_first_over_second_bending_peak_C(ctx):
+    f, p = ctx.psd("flexible")
+    return _max_in(f, p["C"], *_b1_window(ctx)) / _max_in(f, p["C"], *_b2_window(ctx))
+
+
+def _averaging_hz(ctx, v_m_s, f_max):
+    fb = averaging_frequencies(ctx.vehicle.bogie_spacing, v_m_s, f_max)
+    fw = averaging_frequencies(ctx.vehicle.wheelbase, v_m_s, f_max)
+    return fb, fw
+
+
+def m_averaging_zeros_A(ctx):
+    fb, fw = _averaging_hz(ctx, V_PSD, 20.0)
+    at = ctx.psd_at("flexible", "partial", V_PSD, np.concatenate([fb, fw]), "A")
+    f, p = ctx.psd("flexible")
+    return float(at.max() / p["A"][_window(f, 0.5, 25.0)].max())
+
+
+def m_wheel_over_bogie_base_C(ctx):
+    worst = 0.0
+    for v_kmh in (180.0, 270.0, 300.0):
+        fb, fw = _averaging_hz(ctx, v_kmh / KMH, 25.0)
+        fb = fb[np.min(np.abs(fb[:, None] - fw[None, :]), axis=1) > 1e-9]  # not also fw
+        pw = ctx.psd_at("flexible", "partial", v_kmh / KMH, fw, "C")
+        pb = ctx.psd_at("flexible", "partial", v_kmh / KMH, fb, "C")
+        worst = max(worst, float(pw.max() / pb.min()))
+    return worst
+
+
+def _peak_C(ctx, v_kmh, window, body="flexible"):
+    f, p = ctx.psd(body, "partial", v_kmh / KMH)
+    return _max_in(f, p["C"], *window)
+
+
+def m_second_bending_180_over_270_300_C(ctx):
+    w = _b2_window(ctx)
+    return _peak_C(ctx, 180.0, w) / max(_peak_C(ctx, 270.0, w), _peak_C(ctx, 300.0, w))
+
+
+def m_second_bending_270_over_300_C(ctx):
+    w = _b2_window(ctx)
+    return _peak_C(ctx, 270.0, w) / _peak_C(ctx, 300.0, w)
+
+
+def m_first_bending_180_relevance_C(ctx):
+    w = _b1_window(ctx)
+    r = {v: _peak_C(ctx, v, w) / _peak_C(ctx, v, w, "rigid") for v in (180.0, 270.0, 300.0)}
+    return r[180.0] / min(r[270.0], r[300.0])
+
+
+def m_wheel_base_distance_b1_270_300(ctx):
+    f1 = ctx.vehicle.modes_of("bending")[0].f_hz
+    return float(
+        min(
+            np.min(np.abs(averaging_frequencies(ctx.vehicle.wheelbase, v / KMH, 40.0) - f1))
+            for v in (270.0, 300.0)
+        )
+    )
+
+
+def m_first_bending_peak_270_over_300_C(ctx):
+    w = _b1_window(ctx)
+    return _peak_C(ctx, 270.0, w) / _peak_C(ctx, 300.0, w)
+
+
+# ---------------------------------------------------------------------------- methods: Sec. 4.2
+def m_second_bending_at_E(ctx):
+    return _with_without(ctx, "E", "without_second_bending", _b2_window(ctx))
+
+
+def m_first_bending_dominant_ACE(ctx):
+    f, p = ctx.psd("flexible")
+    lo, hi = _b1_window(ctx)
+    band = _window(f, 4.0, 20.0)
+    hits = [lo <= f[band][np.argmax(p[k][band])] <= hi for k in "ACE"]
+    return float(np.mean(hits))
+
+
+def m_torsion_at_D(ctx):
+    return _with_without(ctx, "D", "bending_only", _torsion_window(ctx))
+
+
+def m_torsion_at_F(ctx):
+    return _with_without(ctx, "F", "bending_only", _torsion_window(ctx))
+
+
+def _partial_coherence(ctx, wavelengths_m):
+    spec = ctx.spectrum_object
+    return track.coherence(spec, 1.0 / np.asarray(wavelengths_m, float), "partial")
+
+
+def m_partial_coherence_min_3_100m(ctx):
+    return float(np.min(_partial_coherence(ctx, np.geomspace(3.0, 100.0, 200))))
+
+
+def m_correlated_band_300(ctx):
+    return V_PSD / 3.0
+
+
+def m_roll_C_correlated_over_partial(ctx):
+    _, corr = ctx.psd("flexible", "correlated", quantity="roll")
+    _, part = ctx.psd("flexible", "partial", quantity="roll")
+    return float(corr["C"].max() / part["C"].max())
+
+
+def m_torsion_roll_C_partial_uncorrelated(ctx):
+    w = _torsion_window(ctx)
+    return [
+        _with_without(ctx, "C", "bending_only", w, coh, quantity="roll")
+        for coh in ("partial", "uncorrelated")
+    ]
+
+
+def m_torsion_DF_correlated(ctx):
+    w = _torsion_window(ctx)
+    return [_with_without(ctx, p, "bending_only", w, "correlated") for p in "DF"]
+
+
+def m_second_bending_DF_correlated(ctx):
+    w = _b2_window(ctx)
+    return [_with_without(ctx, p, "without_second_bending", w, "correlated") for p in "DF"]
+
+
+def m_second_bending_DF_partial_uncorrelated(ctx):
+    w = _b2_window(ctx)
+    return [
+        _with_without(ctx, p, "without_second_bending", w, coh)
+        for coh in ("partial", "uncorrelated")
+        for p in "DF"
+    ]
+
+
+def m_torsion_DF_uncorrelated(ctx):
+    w = _torsion_window(ctx)
+    return [_with_without(ctx, p, "bending_only", w, "uncorrelated") for p in "DF"]
+
+
+def _b1_peak_A(ctx, coherence):
+    f, p = ctx.psd("flexible", coherence)
+    return _max_in(f, p["A"], *_b1_window(ctx))
+
+
+def m_b1_correlated_over_partial_A(ctx):
+    return _b1_peak_A(ctx, "correlated") / _b1_peak_A(ctx, "partial")
+
+
+def m_b1_uncorrelated_over_partial_A(ctx):
+    return _b1_peak_A(ctx, "uncorrelated") / _b1_peak_A(ctx, "partial")
+
+
+def m_bending_modal_correlated_over_others(ctx):
+    _, c = ctx.psd("flexible", "correlated", quantity="modal")
+    _, p = ctx.psd("flexible", "partial", quantity="modal")
+    _, u = ctx.psd("flexible", "uncorrelated", quantity="modal")
+    return float(min(np.min(c[q] / np.maximum(p[q], u[q])) for q in ("q_b1", "q_b2")))
+
+
+def _sum_input_over_rail(ctx, coherence):
+    n = np.geomspace(1.0 / 100.0, 1.0 / 3.0, 200)  # cycle/m, 3-100 m wavelengths
+    s_rr, s_rl = track.rail_psds(ctx.spectrum_object, n, coherence)
+    return (2.0 * s_rr + 2.0 * s_rl) / s_rr  # PSD of Zr + Zl over the single-rail PSD
+
+
+def m_common_input_correlated(ctx):
+    return float(np.max(_sum_input_over_rail(ctx, "correlated")))
+
+
+def m_common_input_partial_uncorrelated_max(ctx):
+    return [float(np.max(_sum_input_over_rail(ctx, c))) for c in ("partial", "uncorrelated")]
+
+
+def m_torsion_modal_uncorrelated_over_partial(ctx):
+    f, u = ctx.psd("flexible", "uncorrelated", quantity="modal")
+    _, p = ctx.psd("flexible", "partial", quantity="modal")
+    sel = _window(f, *_torsion_window(ctx))
+    return float(np.min(u["q_t1"][sel] / p["q_t1"][sel]))
+
+
+# ---------------------------------------------------------------------------- methods: Sec. 4.3
+def m_low_speed_max_ratio_ACE(ctx):
+    kmh = _kmh(ctx)
+    sel = (kmh >= 140) & (kmh <= 230)
+    return float(max(_ratio(ctx, "flexible", "rigid", p)[sel].max() for p in "ACE"))
+
+
+def m_high_speed_mean_ratio_ACE(ctx):
+    sel = _kmh(ctx) > 230
+    return float(min(_ratio(ctx, "flexible", "rigid", p)[sel].mean() for p in "ACE"))
+
+
+def m_worst_speed_E_kmh(ctx):
+    r = _ratio(ctx, "flexible", "rigid", "E")
+    return float(ctx.speeds_m_s[int(np.argmax(r))] * KMH)
+
+
+def m_E_ratio_worst(ctx):
+    return float(_ratio(ctx, "flexible", "rigid", "E")[_iv(ctx, V_WORST)])
+
+
+def m_torsion_effect_centre_line(ctx):
+    return float(max(np.max(np.abs(_ratio(ctx, "flexible", "bending_only", p) - 1)) for p in "ACE"))
+
+
+def m_torsion_at_B_index(ctx):
+    return float(np.max(np.abs(_ratio(ctx, "flexible", "bending_only", "B") - 1.0)))
+
+
+def m_torsion_index_DF_max(ctx):
+    return [float(_ratio(ctx, "flexible", "bending_only", p).max()) for p in "DF"]
+
+
+def m_F_rigid_worst(ctx):
+    return float(ctx.sweep("rigid")["F"][_iv(ctx, V_WORST)])
+
+
+def m_F_flexible_worst(ctx):
+    return float(ctx.sweep("flexible")["F"][_iv(ctx, V_WORST)])
+
+
+def m_F_ratio_worst(ctx):
+    return m_F_flexible_worst(ctx) / m_F_rigid_worst(ctx)
+
+
+def _roll_ratio_F(ctx):
+    return _ratio(ctx, "rigid", "rigid_no_roll", "F")
+
+
+def m_roll_contribution_F_mean(ctx):
+    return float(_roll_ratio_F(ctx).mean())
+
+
+def m_roll_contribution_F_range(ctx):
+    r = _roll_ratio_F(ctx)
+    return [float(r.min()), float(r.max())]
+
+
+def m_torsion_index_F_200_290(ctx):
+    r = _ratio(ctx, "flexible", "bending_only", "F")
+    return [float(r[_iv(ctx, v / KMH)]) for v in (200.0, 290.0)]
+
+
+def m_torsion_peak_speeds_F(ctx):
+    r = _ratio(ctx, "flexible", "bending_only", "F")
+    peaks = _kmh(ctx)[_local_maxima(r)]
+    if peaks.size == 0:
+        return [float("nan"), float("nan")]
+    return [float(peaks[np.argmin(np.abs(peaks - v))]) for v in (200.0, 290.0)]
+
+
+def m_torsion_fraction_F(ctx):
+    return float(np.mean(_ratio(ctx, "flexible", "bending_only", "F") >= 1.05))
+
+
+def _fraction(ctx, body, points, better):
+    hits = total = 0
+    for p in points:
+        c, u, q = (ctx.sweep(body, coh)[p] for coh in COHERENCES)
+        ok = better(c, u, q)
+        hits += int(ok.sum())
+        total += ok.size
+    return hits / total
+
+
+def m_correlated_worst_DF(ctx):
+    return _fraction(ctx, "flexible", "DF", lambda c, u, q: (c >= q) & (c >= u))
+
+
+def m_uncorrelated_lowest_DF(ctx):
+    return _fraction(ctx, "flexible", "DF", lambda c, u, q: (u <= q) & (u <= c))
+
+
+def m_rigid_uncorrelated_lowest_DF(ctx):
+    return _fraction(ctx, "rigid", "DF", lambda c, u, q: (u <= q) & (u <= c))
+
+
+def m_rigid_correlated_over_partial_DF(ctx):
+    return float(
+        max(
+            np.max(np.abs(ctx.sweep("rigid", "correlated")[p] / ctx.sweep("rigid")[p] - 1))
+            for p in "DF"
+        )
+    )
+
+
+def m_rigid_coherence_spread_DF(ctx):
+    return float(max(_spread(ctx, "rigid", p).max() for p in "DF") - 1.0)
+
+
+def m_second_vs_first_bending_index(ctx):
+    hits = total = 0
+    for p in ctx.points:
+        r = ctx.sweep("rigid")[p]
+        b1 = ctx.sweep("first_bending_only")[p]
+        b12 = ctx.sweep("bending_only")[p]
+        ok = (b1 - r) > (b12 - b1)
+        hits += int(ok.sum())
+        total += ok.size
+    return hits / total
+
+
+# ---------------------------------------------------------------------------- methods: Sec. 5, abstract
+def m_first_bending_peak_ratio_ACE(ctx):
+    f, flex = ctx.psd("flexible")
+    _, rig = ctx.psd("rigid")
+    w = _b1_window(ctx)
+    return float(min(_max_in(f, flex[p], *w) / _max_in(f, rig[p], *w) for p in "ACE"))
+
+
+def _band_ms(f, p, lo, hi, weights):
+    sel = _window(f, lo, hi)
+    return float(np.sum(weights[sel] * p[sel]))
+
+
+def m_torsion_ms_4_20_DF(ctx):
+    # 4 and 20 Hz are panel edges of the PSD grid: the quadrature of the band is exact.
+    f, flex = ctx.psd("flexible")
+    _, bend = ctx.psd("bending_only")
+    w = ctx.psd_weights()
+    return [_band_ms(f, flex[p], 4, 20, w) / _band_ms(f, bend[p], 4, 20, w) for p in "DF"]
+
+
+def m_sidewall_minus_centre_min(ctx):
+    worst = np.inf
+    for body in ("rigid", "flexible"):
+        s = ctx.sweep(body)
+        for a, b in (("B", "A"), ("D", "C"), ("F", "E")):
+            worst = min(worst, float((s[a] - s[b]).min()))
+    return worst
+
+
+def m_max_ratio_all(ctx):
+    return float(max(_ratio(ctx, "flexible", "rigid", p).max() for p in ctx.points))
+
+
+def m_coherence_spread_flexible(ctx):
+    return float(max(_spread(ctx, "flexible", p).max() for p in ctx.points) - 1.0)
+
+
+def m_torsion_modal_correlated(ctx):
+    _, c = ctx.psd("flexible", "correlated", quantity="modal")
+    _, p = ctx.psd("flexible", "partial", quantity="modal")
+    return float(c["q_t1"].max() / p["q_t1"].max())
+
+
+def m_modal_correlated_over_uncorrelated(ctx):
+    _, cr = ctx.psd("rigid", "correlated", quantity="modal")
+    _, ur = ctx.psd("rigid", "uncorrelated", quantity="modal")
+    _, cf = ctx.psd("flexible", "correlated", quantity="modal")
+    _, uf = ctx.psd("flexible", "uncorrelated", quantity="modal")
+    return float(min(np.min(cr["zc"] / ur["zc"]), np.min(cf["q_b1"] / uf["q_b1"])))
+
+
+def m_coherence_spread_wall_minus_centre(ctx):
+    best = 0.0
+    for wall, centre in (("B", "A"), ("D", "C"), ("F", "E")):
+        more = _spread(ctx, "flexible", wall) > _spread(ctx, "flexible", centre)
+        best = max(best, float(np.mean(more)))
+    return best
+
+
+def m_flexible_over_rigid_9_15(ctx):
+    f, flex = ctx.psd("flexible")
+    _, rig = ctx.psd("rigid")
+    w = ctx.psd_weights()  # 9 and 15 Hz are not panel edges: a ~1e-3 error, ample here
+    return float(min(_band_ms(f, flex[p], 9, 15, w) / _band_ms(f, rig[p], 9, 15, w) for p in flex))
+
+
+def _rank(x):
+    order = np.argsort(x, kind="stable")
+    r = np.empty(x.size)
+    r[order] = np.arange(x.size)
+    return r
+
+
+def m_ratio_speed_rank_correlation(ctx):
+    mean = np.mean([_ratio(ctx, "flexible", "rigid", p) for p in ctx.points], axis=0)
+    return float(np.corrcoef(_rank(ctx.speeds_m_s), _rank(mean))[0, 1])
+
+
+def m_correlated_worst_all(ctx):
+    return _fraction(ctx, "flexible", tuple(ctx.points), lambda c, u, q: (c >= q) & (c >= u))
+
+
+def m_centre_first_bending_only(ctx):
+    return float(np.max(np.abs(_ratio(ctx, "flexible", "first_bending_only", "A") - 1.0)))
+
+
+METHODS = {name[2:]: fn for name, fn in globals().items() if name.startswith("m_") and callable(fn)}

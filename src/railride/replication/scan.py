@@ -1,0 +1,536 @@
+"""The joint scan of the declared readings: every claim in every reading, scores and verdicts.
+
+:func:`scan` evaluates every claim of ``data/targets/claims.csv`` in every reading of
+:func:`railride.replication.readings.all_readings` through a :class:`ReadingContext` per
+reading on one shared :class:`railride.replication.bank.Bank`. :func:`scores` counts the
+claims each reading passes, :func:`choose_default` picks the default reading by the rule
+written in docs/errata.md before the scan was first run, :func:`verdict_classes` classes each
+claim over all readings, :func:`y_scan` scans the side-wall y continuously.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike
+
+from .. import track as trk
+from ..parameters import FloorPoint, Vehicle
+from .bank import Bank
+from .claims import judge, load_claims, paper_values
+from .context import ClaimContext
+from .measures import METHODS
+from .readings import (
+    DEFAULT_READING,
+    FACTORS,
+    Reading,
+    _amplitudes,
+    _speeds,
+    all_readings,
+    reading_points,
+    reading_spectrum,
+)
+
+__all__ = [
+    "ReadingContext",
+    "choose_default",
+    "read_scan",
+    "scan",
+    "verdict_classes",
+    "y_scan",
+]
+
+
+# ---------------------------------------------------------------------------- one reading
+#: The factors each part of a claims context depends on: a claim that used only these parts
+#: has the same value in every reading that agrees on them (:func:`scan` memoises on it).
+_DEPENDS = {
+    "sweep": tuple(FACTORS),
+    "psd": ("direction", "y_side_m", "cross_level", "amplitude", "bending_mass_ratio", "arm_b_m"),
+    "vehicle": ("direction", "bending_mass_ratio", "arm_b_m"),
+    "points": ("direction", "y_side_m"),
+    "spectrum": ("amplitude", "cross_level"),
+    "speeds": ("speed_step_m_s",),
+}
+
+
+class ReadingContext(ClaimContext):
+    """The claims context (:mod:`railride.replication.claims`) of one reading, from a :class:`Bank`.
+
+    ``touched`` records which parts (keys of ``_DEPENDS``) the claims asked for.
+
+    Parameters
+    ----------
+    bank : Bank
+        The shared models, grids and responses.
+    reading : Reading
+        The reading.
+    speeds_m_s : ndarray, optional
+        Speeds of the sweeps, m/s, each one of the bank's (default: the reading's speed step).
+
+    Raises
+    ------
+    ValueError
+        If a speed is not one of the bank's.
+    """
+
+    def __init__(self, bank: Bank, reading: Reading, speeds_m_s: np.ndarray | None = None):
+        self.bank = bank
+        self.reading = reading
+        self._vehicle = bank.reading_vehicle(reading)
+        self._points = reading_points(bank.points, bank.vehicle.L, reading)
+        self._spectrum = reading_spectrum(reading)
+        step = float(reading.value("speed_step_m_s"))
+        wanted = _speeds(step) if speeds_m_s is None else np.asarray(speeds_m_s, float)
+        iv = np.clip(np.searchsorted(bank.speeds_m_s, wanted), 0, bank.speeds_m_s.size - 1)
+        if not np.allclose(bank.speeds_m_s[iv], wanted, rtol=0, atol=1e-9):
+            raise ValueError("speeds_m_s: every speed must be one of the bank's speeds")
+        self._iv = iv
+        self._speeds = bank.speeds_m_s[iv]
+        self._shape, self._av, self._ac = _amplitudes(reading)
+        name, variant, band, transform = reading.value("ride_index")
+        self._weight = bank.weight_specs.index((name, variant, band))
+        self._transform = np.sqrt if transform == "sqrt" else (lambda x: x)
+        self._cache: dict = {}
+        self._y_override: float | None = None
+        self.touched: set[str] = set()
+
+    @property
+    def vehicle(self) -> Vehicle:
+        """The reading's vehicle variant."""
+        self.touched.add("vehicle")
+        return self._vehicle
+
+    @property
+    def points(self) -> dict[str, FloorPoint]:
+        """The reading's floor points (side-wall y, mirrored if trailing)."""
+        self.touched.add("points")
+        return self._points
+
+    def set_side_wall_y(self, y_m: float) -> None:
+        """Put the side-wall points at ``|y| = y_m`` instead of the reading's level.
+
+        Parameters
+        ----------
+        y_m : float
+            Lateral position of the side-wall points, m (the sign of each point kept).
+        """
+        self._y_override = float(y_m)
+        self._points = {
+            k: replace(p, y_m=math.copysign(float(y_m), p.y_m)) if p.y_m != 0 else p
+            for k, p in self._points.items()
+        }
+        self._cache.clear()
+
+    @property
+    def spectrum_object(self) -> trk.TrackSpectrum:
+        """The reading's track spectrum (amplitude and cross-level convention)."""
+        self.touched.add("spectrum")
+        return self._spectrum
+
+    @property
+    def speeds_m_s(self) -> np.ndarray:
+        """The speeds of the sweeps, m/s."""
+        self.touched.add("speeds")
+        return self._speeds
+
+    def _mix(self, coherence: str) -> np.ndarray:
+        """(channel, spectrum component) factors on the unit spectra for a coherence model."""
+        (a, b), (c, d) = trk.COMPONENT_MIX[coherence]
+        k = np.zeros((2, 2 * len(self.bank.spectra)))
+        s = 2 * self._shape
+        k[0, s], k[0, s + 1] = a * self._av, b * self._ac
+        k[1, s], k[1, s + 1] = c * self._av, d * self._ac
+        return k
+
+    def _point_arrays(self, body: str):
+        xi = [self.bank.x_index(p.x_m) for p in self._points.values()]
+        y = np.array([0.0 if body == "rigid_no_roll" else p.y_m for p in self._points.values()])
+        return list(self._points), xi, y
+
+    def sweep(self, body: str, coherence: str = "partial") -> dict[str, np.ndarray]:
+        self.touched.add("sweep")
+        key = ("sweep", body)
+        if key not in self._cache:  # every coherence model at once
+            src = "rigid" if body == "rigid_no_roll" else body
+            comps = self.bank.sweeps(self._vehicle, src)
+            names, xi, y = self._point_arrays(body)
+            c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
+            mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
+            q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
+            ms = self._transform(
+                q[:, :, 0] + 2.0 * y[:, None] * q[:, :, 1] + (y * y)[:, None] * q[:, :, 2]
+            )
+            self._cache[key] = {
+                m: {n: ms[:, j, i] for j, n in enumerate(names)}
+                for i, m in enumerate(trk.COHERENCE_MODELS)
+            }
+        return self._cache[key][coherence]
+
+    def psd(
+        self,
+        body: str,
+        coherence: str = "partial",
+        v_m_s: float = 300 / 3.6,
+        quantity: str = "vertical",
+    ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        self.touched.add("psd")
+        r = self.reading
+        key = (
+            "psd",
+            body,
+            coherence,
+            float(v_m_s),
+            quantity,
+            id(self._vehicle),
+            r.amplitude,
+            r.cross_level,
+        )
+        if self._y_override is None:  # the reading's own points: shared with other readings
+            key += (r.direction, r.y_side_m)
+            cache = self.bank._cache
+        else:
+            cache = self._cache
+        if key not in cache:
+            f = self.bank.psd_grid(self._vehicle).f_hz
+            cache[key] = (f, self._spectra(body, coherence, v_m_s, quantity, None))
+        return cache[key]
+
+    def _spectra(self, body, coherence, v_m_s, quantity, f_hz) -> dict[str, np.ndarray]:
+        ch = self.bank.channels(self._vehicle, body, v_m_s, f_hz)
+        f = self.bank.psd_grid(self._vehicle).f_hz if f_hz is None else np.asarray(f_hz, float)
+        k = self._mix(coherence)
+        s = self.bank.unit_psds(f, v_m_s) @ k.T  # (Nf, channel)
+        if quantity == "vertical":
+            names, xi, y = self._point_arrays(body)
+            p = ch["vertical"][:, :, xi]  # (ch, Nf, point, 3)
+            quad = p[..., 0] + 2.0 * y * p[..., 1] + y * y * p[..., 2]  # (ch, Nf, point)
+        elif quantity == "roll":
+            names, xi, _ = self._point_arrays(body)
+            quad = ch["roll"][:, :, xi]
+        elif quantity == "modal":
+            names = ch["modal_names"]
+            quad = ch["modal"]
+        else:
+            raise ValueError(f"quantity = {quantity!r}: expected 'vertical', 'roll' or 'modal'")
+        out = quad[0] * s[:, 0, None] + quad[1] * s[:, 1, None]
+        return {n: out[:, j] for j, n in enumerate(names)}
+
+    def psd_weights(self) -> np.ndarray:
+        self.touched.add("psd")
+        return self.bank.psd_grid(self._vehicle).weights
+
+    def psd_at(
+        self, body: str, coherence: str, v_m_s: float, f_hz: ArrayLike, point: str
+    ) -> np.ndarray:
+        self.touched.add("psd")
+        return self._spectra(body, coherence, v_m_s, "vertical", f_hz)[point]
+
+    def mode_hz(self, name: str) -> float:
+        self.touched.add("psd")
+        return self.bank.mode_hz(self._vehicle, name)
+
+
+# ---------------------------------------------------------------------------- the scan
+def _fmt(value) -> str:
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return ";".join(f"{x:.6g}" for x in value)
+    return f"{float(value):.6g}"
+
+
+def _claim_list(claims: pd.DataFrame) -> list[tuple]:
+    return [
+        (cid, METHODS[m], paper_values(pv), op, float(tol))
+        for cid, m, pv, op, tol in claims[
+            ["id", "method", "paper_value", "op", "tolerance"]
+        ].itertuples(index=False)
+    ]
+
+
+class _Memo:
+    """Claim values keyed by the levels of the factors the claim depends on."""
+
+    def __init__(self):
+        self.deps: dict[str, tuple[str, ...]] = {}
+        self.values: dict[tuple, tuple] = {}
+        self.hits = 0
+        self.evaluations = 0
+
+
+def evaluate_reading(
+    bank: Bank, reading: Reading, claims, memo: _Memo | None = None, ctx=None
+) -> list[dict]:
+    """Every claim in one reading: rows ``id, value, pass, error``. ``claims`` is the claims
+    table (or its parsed list); with ``memo``, a claim is computed once per distinct
+    combination of the factor levels it depends on (``_DEPENDS``)."""
+    ctx = ctx or ReadingContext(bank, reading)
+    items = _claim_list(claims) if isinstance(claims, pd.DataFrame) else claims
+    levels = reading.as_dict()
+    rows = []
+    for cid, fn, ref, op, tol in items:
+        result = None
+        if memo is not None and cid in memo.deps:
+            key = (cid,) + tuple(levels[f] for f in memo.deps[cid])
+            result = memo.values.get(key)
+            if result is not None:
+                memo.hits += 1
+        if result is None:
+            ctx.touched = set()
+            value = fn(ctx)
+            ok, err = judge(value, ref, op, tol)
+            result = (_fmt(value), ok, err)
+            if memo is not None:
+                memo.evaluations += 1
+                deps = tuple(f for f in FACTORS if any(f in _DEPENDS[t] for t in ctx.touched))
+                if cid in memo.deps and memo.deps[cid] != deps:
+                    raise RuntimeError(
+                        f"claim {cid}: depends on {deps}, before on {memo.deps[cid]}"
+                    )
+                memo.deps[cid] = deps
+                memo.values[(cid,) + tuple(levels[f] for f in deps)] = result
+        rows.append({"id": cid, "value": result[0], "pass": result[1], "error": result[2]})
+    return rows
+
+
+def scan(
+    bank: Bank | None = None,
+    claims: pd.DataFrame | None = None,
+    readings: Sequence[Reading] | None = None,
+    memo: _Memo | None = None,
+) -> pd.DataFrame:
+    """Every claim in every reading.
+
+    Parameters
+    ----------
+    bank : Bank, optional
+        The shared models and responses (default: :meth:`Bank.from_files`).
+    claims : DataFrame, optional
+        The claims table (default: :func:`railride.replication.claims.load_claims`).
+    readings : sequence of Reading, optional
+        The readings (default: :func:`all_readings`).
+    memo : _Memo, optional
+        Claim values shared between readings that agree on the factors a claim depends on.
+
+    Returns
+    -------
+    DataFrame
+        Tidy: one column per factor, then ``reading`` (its position in ``readings``), ``id``,
+        ``role``, ``value``, ``pass`` and ``error`` (:func:`railride.replication.claims.judge`).
+    """
+    bank = bank or Bank.from_files()
+    claims = load_claims() if claims is None else claims
+    readings = all_readings() if readings is None else list(readings)
+    memo = _Memo() if memo is None else memo
+    items = _claim_list(claims)
+    role = dict(zip(claims["id"], claims["role"]))
+    cols: dict[str, list] = {
+        k: [] for k in [*FACTORS, "reading", "id", "role", "value", "pass", "error"]
+    }
+    for k, r in enumerate(readings):
+        for row in evaluate_reading(bank, r, items, memo):
+            for f, lv in zip(FACTORS, r):
+                cols[f].append(lv)
+            cols["reading"].append(k)
+            cols["role"].append(role[row["id"]])
+            for c in ("id", "value", "pass", "error"):
+                cols[c].append(row[c])
+    return pd.DataFrame(cols)
+
+
+def read_scan(path: str | Path) -> pd.DataFrame:
+    """A scan written as CSV (results/readings/scan.csv), with the level names as text.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    DataFrame
+    """
+    return pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
+
+
+def scores(scan_frame: pd.DataFrame) -> pd.DataFrame:
+    """Per reading: independent claims passed, identification claims passed, the largest
+    relative error of the identification claims, and the factor levels; ranked."""
+    g = scan_frame.groupby("reading")
+    ind = scan_frame[scan_frame.role == "check"].groupby("reading")["pass"].sum()
+    ide = scan_frame[scan_frame.role == "identification"].groupby("reading")
+    out = g[list(FACTORS)].first()
+    out["independent"] = ind.reindex(out.index).fillna(0).astype(int)
+    out["identification"] = ide["pass"].sum().reindex(out.index).fillna(0).astype(int)
+    out["identification_error"] = ide["error"].max().reindex(out.index)
+    out["departures"] = [
+        Reading([row[f] for f in FACTORS]).departures() for _, row in out.iterrows()
+    ]
+    out = out.sort_values(
+        ["independent", "departures", "reading"], ascending=[False, True, True], kind="stable"
+    )
+    out.insert(0, "rank", np.arange(1, len(out) + 1))
+    return out.reset_index()
+
+
+def choose_default(scan_frame: pd.DataFrame) -> tuple[Reading, dict]:
+    """The default reading by the rule of docs/errata.md (written before the first scan).
+
+    1. the most independent claims (``role = check``) passed;
+    2. among those, the fewest factors away from their preferred (first) level;
+    3. then the first in the order of :data:`LEVELS` (the full factorial's order).
+
+    The identification claims do not enter.
+
+    Parameters
+    ----------
+    scan_frame : DataFrame
+        A :func:`scan`.
+
+    Returns
+    -------
+    (Reading, dict)
+        The reading and the tie counts (``independent``, ``tied_on_independent``,
+        ``tied_after_departures``, ``readings``).
+    """
+    sc = scores(scan_frame)
+    best = int(sc["independent"].max())
+    top = sc[sc["independent"] == best]
+    closest = top[top["departures"] == top["departures"].min()]
+    row = closest.iloc[0]
+    reading = Reading([row[f] for f in FACTORS])
+    info = {
+        "independent": best,
+        "tied_on_independent": len(top),
+        "tied_after_departures": len(closest),
+        "readings": len(sc),
+    }
+    return reading, info
+
+
+def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
+    """Per claim: ``robust``, ``reading-dependent`` or ``irreconcilable`` over the readings.
+
+    ``robust``: passes in every reading; ``reading-dependent``: in some; ``irreconcilable``: in
+    none. For reading-dependent claims the factor levels shared by every reading where it
+    passes (``necessary``) and, if the pass set is exactly such a set of levels, ``exactly``.
+
+    Parameters
+    ----------
+    scan_frame : DataFrame
+        A :func:`scan`.
+
+    Returns
+    -------
+    DataFrame
+        Columns ``id, role, verdict, passes, readings, necessary, exactly``.
+    """
+    rows = []
+    for cid, part in scan_frame.groupby("id", sort=False):
+        ok = part["pass"].to_numpy(bool)
+        n = int(ok.sum())
+        cls = "robust" if n == len(ok) else ("irreconcilable" if n == 0 else "reading-dependent")
+        necessary, exactly = "", ""
+        if cls == "reading-dependent":
+            passing = part[ok]
+            need = {}
+            for f, names in FACTORS.items():
+                levels = sorted(set(passing[f]), key=names.index)
+                if len(levels) < part[f].nunique():  # levels the scan has, not all declared
+                    need[f] = levels
+            necessary = "; ".join(f"{f} in {{{', '.join(v)}}}" for f, v in need.items())
+            implied = np.ones(len(part), bool)
+            for f, v in need.items():
+                implied &= part[f].isin(v).to_numpy()
+            exactly = "yes" if np.array_equal(implied, ok) else "no"
+        rows.append(
+            {
+                "id": cid,
+                "role": part["role"].iloc[0],
+                "verdict": cls,
+                "passes": n,
+                "readings": len(ok),
+                "necessary": necessary,
+                "exactly": exactly,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def y_scan(
+    bank: Bank, reading: Reading, claims: pd.DataFrame, y_values_m: Sequence[float]
+) -> pd.DataFrame:
+    """Every claim at one reading with the side-wall points at each of ``y_values_m``.
+
+    Parameters
+    ----------
+    bank : Bank
+        The shared models and responses.
+    reading : Reading
+        The reading.
+    claims : DataFrame
+        The claims table.
+    y_values_m : sequence of float
+        Side-wall |y| values, m (instead of the reading's y level).
+
+    Returns
+    -------
+    DataFrame
+        Columns ``y_m, id, role, value, pass, error``.
+    """
+    role = dict(zip(claims["id"], claims["role"]))
+    items = _claim_list(claims)
+    recs = []
+    for y in y_values_m:
+        ctx = ReadingContext(bank, reading)
+        ctx.set_side_wall_y(float(y))
+        for row in evaluate_reading(bank, reading, items, None, ctx):
+            recs.append({"y_m": float(y), "role": role[row["id"]], **row})
+    return pd.DataFrame(recs)[["y_m", "id", "role", "value", "pass", "error"]]
+
+
+def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
+    """The data of the scan figure: one row per (claim, reading) with the reading's rank
+    (:func:`scores`) and the claim's position in the table: ``id, role, claim_order, reading,
+    rank, pass``."""
+    sc = scores(scan_frame)[["reading", "rank"]]
+    order = {cid: k for k, cid in enumerate(dict.fromkeys(scan_frame["id"]))}
+    out = scan_frame[["id", "role", "reading", "pass"]].merge(sc, on="reading")
+    out.insert(2, "claim_order", out["id"].map(order))
+    return out.sort_values(["claim_order", "rank"]).reset_index(drop=True)
+
+
+def check_against_table(scan_frame: pd.DataFrame, claims: pd.DataFrame) -> list[str]:
+    """Disagreements between the scan and what the repository states: the default reading
+    (:data:`DEFAULT_READING`), the claims' ``verdict`` class and their ``expected`` outcome at
+    the default reading. Empty when everything agrees."""
+    problems = []
+    chosen, _ = choose_default(scan_frame)
+    if chosen != DEFAULT_READING:
+        problems.append(
+            f"the rule chooses {chosen.label()}, railride.replication.readings.DEFAULT_READING is "
+            f"{DEFAULT_READING.label()}"
+        )
+    vc = verdict_classes(scan_frame).set_index("id")
+    k = all_readings().index(DEFAULT_READING) if DEFAULT_READING in all_readings() else None
+    at = scan_frame[scan_frame["reading"] == k].set_index("id") if k is not None else None
+    for _, row in claims.iterrows():
+        cid = row["id"]
+        if cid not in vc.index:
+            problems.append(f"{cid}: not in the scan")
+            continue
+        if row["verdict"] != vc.at[cid, "verdict"]:
+            problems.append(
+                f"{cid}: verdict {row['verdict']!r} in the table, {vc.at[cid, 'verdict']!r} in the scan"
+            )
+        if at is not None and cid in at.index:
+            expected = "reproduced" if bool(at.at[cid, "pass"]) else "not reproduced"
+            if row["expected"] != expected:
+                problems.append(
+                    f"{cid}: expected {row['expected']!r}, the default reading gives {expected!r}"
+                )
+    return problems
