@@ -12,6 +12,7 @@ derivations on reduced scans."""
 import csv
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from railride.replication import bank as B
@@ -49,16 +50,39 @@ def test_claim(row, context):
 def test_claims_table_is_complete():
     assert CLAIMS["id"].is_unique
     assert set(CLAIMS["expected"]) <= {"reproduced", "not reproduced"}
-    assert set(CLAIMS["role"]) <= {"check", "identification"}
-    assert set(CLAIMS["verdict"]) <= {"robust", "reading-dependent", "irreconcilable"}
+    assert set(CLAIMS["role"]) <= {"check", "identification", "consistency", "variant"}
+    assert set(CLAIMS["verdict"]) <= {"robust", "reading-dependent", "irreconcilable", "impossible"}
+    checks = set(CLAIMS.loc[CLAIMS["role"] == "check", "id"])
     for _, row in CLAIMS.iterrows():
         assert row["quantity"] and row["tolerance_reason"], row["id"]
         if row["expected"] != "reproduced" or row["verdict"] != "robust":
             assert row["explanation"], row["id"]
-        if row["verdict"] == "irreconcilable":
+        if row["verdict"] in ("irreconcilable", "impossible"):
             assert row["expected"] == "not reproduced", row["id"]
         if row["verdict"] == "robust":
             assert row["expected"] == "reproduced", row["id"]
+        # a declared metric variant names the scored row of the same sentence, nothing else does
+        assert (row["role"] == "variant") == bool(row["variant_of"]), row["id"]
+        if row["variant_of"]:
+            assert row["variant_of"] in checks, row["id"]
+
+
+def test_sentence_weights_give_each_sentence_one_vote():
+    # Oracle: the inventory (data/targets/sentences.csv) counted by hand: every sentence that
+    # gave independent claims has one vote, shared by its independent rows.
+    from railride.replication.selection import sentence_weights
+
+    with open(ROOT / "data/targets/sentences.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    checks = set(CLAIMS.loc[CLAIMS["role"] == "check", "id"])
+    voting = [r for r in rows if any(c in checks for c in r["claims"].split(";"))]
+    w = sentence_weights(CLAIMS, ROOT / "data/targets/sentences.csv")
+    assert set(w.index) == checks and (w > 0).all()
+    assert abs(w.sum() - len(voting)) < 1e-9
+    synthetic = pd.DataFrame({"id": ["a", "b", "c", "d"], "role": ["check"] * 3 + ["consistency"]})
+    sentences = pd.DataFrame({"claims": ["a;b", "a", "c;d", ""]})
+    w = sentence_weights(synthetic, sentences)
+    assert dict(w) == {"a": 1.5, "b": 0.5, "c": 1.0}
 
 
 def test_every_claim_has_its_sentence_and_every_sentence_a_decision():

@@ -37,14 +37,15 @@ from railride.ride import ride_grid, ride_index_weight
 
 CLAIMS = load_claims()
 
-#: A reduced scan: the factors that shape the structure, at two levels each; the others at
-#: the default reading's level (16 readings, 8 distinct sweep models).
+#: A reduced scan: the factors that shape the structure, at two levels each (the index: the
+#: default's EN Wb and the 4-20 Hz mean square); the others at the default reading's level
+#: (16 readings, 8 distinct sweep models).
 REDUCED = [
     R.DEFAULT_READING.replace(direction=d, y_side_m=y, bending_mass_ratio=m, ride_index=i)
     for d in R.FACTORS["direction"]
     for y in R.FACTORS["y_side_m"]
     for m in R.FACTORS["bending_mass_ratio"]
-    for i in ("rms_4_20", "ms_4_20")
+    for i in ("wb_en", "ms_4_20")
 ]
 
 
@@ -67,7 +68,8 @@ def test_factors_and_readings_come_from_the_levels_table():
     readings = R.all_readings()
     assert len(readings) == int(np.prod([len(v) for v in R.FACTORS.values()])) == 960
     assert len(set(readings)) == len(readings) and readings[0] == R.Reading()
-    assert R.Reading().departures() == 0 and R.DEFAULT_READING.departures() == 4
+    assert R.Reading().departures() == 0 and R.DEFAULT_READING.departures() == 0
+    assert R.Reading(direction="trailing", ride_index="rms_4_20").departures() == 2
     with pytest.raises(ValueError, match="y_side_m"):
         R.Reading(y_side_m="2.0")
     with pytest.raises(ValueError, match="unknown factor"):
@@ -206,7 +208,8 @@ def test_a_trailing_reading_is_the_leading_one_with_mirrored_points(bank):
 
 # ---------------------------------------------------------------------------- the choice
 def _synthetic(levels_and_counts, ident_errors):
-    """A scan table with given independent passes per reading and identification errors."""
+    """A scan table with given independent passes per reading and identification errors
+    (an identification claim passes below 5 %)."""
     rows = []
     for k, (reading, n_pass) in enumerate(levels_and_counts):
         for j in range(3):
@@ -235,39 +238,72 @@ def _synthetic(levels_and_counts, ident_errors):
     return pd.DataFrame(rows)
 
 
-def test_choice_rule_most_independent_then_fewest_departures_then_table_order():
-    # Oracle: the rule of docs/errata.md R applied by hand to four readings.
+def test_choice_rule_identified_set_then_fewest_departures_then_error_then_table_order():
+    # Oracle: the rule of docs/errata.md R applied by hand to five readings.
     a = R.Reading(y_side_m="1.1", direction="trailing")  # 2 departures
     b = R.Reading(y_side_m="1.1")  # 1 departure
     c = R.Reading(direction="trailing")  # 1 departure, later in the table than b
-    d = R.Reading()
-    frame = _synthetic([(a, 3), (b, 3), (c, 3), (d, 2)], [0.0, 0.5, 0.5, 0.0])
+    d = R.Reading()  # 0 departures
+    e = R.Reading(ride_index="wb_iso")  # 1 departure
+    # d is outside the identified set (error 9 %): among b, c, e (one departure each) the
+    # smallest identification error wins, whatever the independent scores
+    frame = _synthetic([(a, 3), (b, 0), (c, 1), (d, 3), (e, 0)], [0.0, 0.04, 0.01, 0.09, 0.02])
     chosen, info = S.choose_default(frame)
-    assert chosen == b and info["tied_on_independent"] == 3 and info["tied_after_departures"] == 2
-    # the identification claims never enter: their errors and verdicts can be anything
-    for errs in ([9.0, 9.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [1.0, 2.0, 3.0, 4.0]):
-        assert S.choose_default(_synthetic([(a, 3), (b, 3), (c, 3), (d, 2)], errs))[0] == b
-    # while one more independent pass does change it
-    assert S.choose_default(_synthetic([(a, 3), (b, 3), (c, 3), (d, 3)], [0] * 4))[0] == d
+    assert chosen == c and info["identified"] == 4 and info["tied_after_departures"] == 3
+    assert info["independent"] == 1
+    # equal errors: the table's order (b before c)
+    frame = _synthetic([(a, 3), (b, 0), (c, 1), (d, 3)], [0.0, 0.01, 0.01, 0.09])
+    assert S.choose_default(frame)[0] == b
+    # inside the set, fewer departures beat a smaller error
+    frame = _synthetic([(a, 3), (b, 0), (d, 3)], [0.0, 0.01, 0.04])
+    assert S.choose_default(frame)[0] == d
+    # the independent scores never enter: any pass counts give the same choice
+    for counts in ((3, 0, 0, 0, 0), (0, 3, 3, 3, 3), (1, 2, 0, 3, 1)):
+        rows = list(zip((a, b, c, d, e), counts))
+        assert S.choose_default(_synthetic(rows, [0.0, 0.04, 0.01, 0.09, 0.02]))[0] == c
 
 
-def test_identification_values_do_not_move_the_default(bank, reduced_scan):
-    # Oracle: the same reduced scan with the identification claims' paper values halved and
-    # doubled: their pass/fail and errors change, the default and its independent score do not.
+def test_an_empty_identified_set_gives_no_default_and_says_so():
+    # Oracle: the rule: no reading reproduces the identification claims -> no default (not a
+    # silent fall-back to the best independent score), and the check names the empty set.
+    a, b = R.Reading(), R.Reading(y_side_m="1.1")
+    frame = _synthetic([(a, 3), (b, 2)], [0.2, 0.3])
+    chosen, info = S.choose_default(frame)
+    assert chosen is None and info["identified"] == 0 and info["independent"] is None
+    claims = pd.DataFrame(
+        {"id": ["c0", "c1", "c2", "ident"], "verdict": ["robust"] * 3 + ["irreconcilable"]}
+    )
+    claims["expected"] = "reproduced"
+    problems = S.check_against_table(frame, claims)
+    assert any("identified set is empty" in p for p in problems)
+
+
+def test_independent_claims_do_not_move_the_default(bank, reduced_scan):
+    # Oracle: the same reduced scan with the independent claims' paper values halved and
+    # doubled: their pass/fail changes, the default does not; the identification values do move
+    # the identified set.
     chosen, info = S.choose_default(reduced_scan)
-    ident = CLAIMS["role"] == "identification"
+    assert chosen == R.DEFAULT_READING and info["identified"] >= 1
+    chk = (CLAIMS["role"] == "check") & CLAIMS["op"].isin(("rel", "abs"))
     for factor in (0.5, 2.0):
         changed = CLAIMS.copy()
-        changed.loc[ident, "paper_value"] = [
+        changed.loc[chk, "paper_value"] = [
             ";".join(str(float(x) * factor) for x in str(v).split(";"))
-            for v in changed.loc[ident, "paper_value"]
+            for v in changed.loc[chk, "paper_value"]
         ]
         scan2 = S.scan(bank, changed, REDUCED)
-        ident_rows = scan2["role"] == "identification"
-        assert not scan2.loc[ident_rows, "error"].equals(reduced_scan.loc[ident_rows, "error"])
-        assert S.choose_default(scan2) == (chosen, info)
-    without = S.scan(bank, CLAIMS[~ident], REDUCED)
+        rows = scan2["role"] == "check"
+        assert not scan2.loc[rows, "pass"].equals(reduced_scan.loc[rows, "pass"])
+        assert S.choose_default(scan2)[0] == chosen
+    without = S.scan(bank, CLAIMS[CLAIMS["role"] != "check"], REDUCED)
     assert S.choose_default(without)[0] == chosen
+    ident = CLAIMS["role"] == "identification"
+    doubled = CLAIMS.copy()
+    doubled.loc[ident, "paper_value"] = [
+        ";".join(str(2 * float(x)) for x in str(v).split(";"))
+        for v in doubled.loc[ident, "paper_value"]
+    ]
+    assert S.choose_default(S.scan(bank, doubled, REDUCED))[1]["identified"] != info["identified"]
 
 
 def test_verdict_classes_of_a_reduced_scan_agree_with_the_table(reduced_scan):
@@ -504,7 +540,7 @@ def test_the_workflow_at_the_default_reading_reproduces_the_scan(bank, tmp_path)
     proc = subprocess.run(cmd, cwd=tree, capture_output=True, text=True, timeout=300, check=False)
     assert proc.returncode == 0, proc.stderr[-3000:]
     got = pd.read_csv(tree / out)
-    assert set(got["definition"]) == {"band_rms_4_20"}
+    assert set(got["definition"]) == {R.RIDE_DEFINITION_OF[R.DEFAULT_READING.ride_index]}
     ctx = S.ReadingContext(bank, R.DEFAULT_READING)
     assert sorted(set(got["v_m_s"])) == list(ctx.speeds_m_s)  # the reading's 1 m/s grid
     compared = 0

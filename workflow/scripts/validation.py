@@ -29,14 +29,19 @@ claims_config = {
 frame = evaluate_claims(claims_config, sm.input.claims)
 scan = S.read_scan(sm.input.scan)
 default, _ = S.choose_default(scan)
-at = scan[scan["reading"] == R.all_readings().index(default)].set_index("id")
-frame["default_value"] = frame["id"].map(at["value"])
-frame["default_status"] = frame["id"].map(at["pass"]).map({True: "pass", False: "fail"})
+label = None
+if default is not None:  # no default when the identified set is empty (the headline says so)
+    at = scan[scan["reading"] == R.all_readings().index(default)].set_index("id")
+    frame["default_value"] = frame["id"].map(at["value"])
+    frame["default_status"] = frame["id"].map(at["pass"]).map({True: "pass", False: "fail"})
+    label = default.label()
 with open(sm.input.summary, encoding="utf-8") as fh:
     section = fh.read()
+with open(sm.input.headline, encoding="utf-8") as fh:
+    headline = fh.read()
 write_csv(frame, sm.output.csv)
-write_text(render_markdown(frame, section, default.label()), sm.output.md)
-write_text(render_html(frame, default.label()), sm.output.html)
+write_text(render_markdown(frame, section, label, headline), sm.output.md)
+write_text(render_html(frame, label), sm.output.html)
 log.info(
     "validation: %d claims -> %s, %s, %s", len(frame), sm.output.csv, sm.output.md, sm.output.html
 )

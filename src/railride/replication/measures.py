@@ -496,6 +496,21 @@ def m_ratio_speed_rank_correlation(ctx):
     return float(np.corrcoef(_rank(ctx.speeds_m_s), _rank(mean))[0, 1])
 
 
+def m_ratio_speed_rank_correlation_above_140(ctx):
+    # the same association over the speeds above 140 km/h (Sec. 4.3's "between 140 and 230
+    # km/h" starts there): a declared metric of faster_more_affected (errata R, metrics)
+    keep = ctx.speeds_m_s * KMH > 140.0
+    mean = np.mean([_ratio(ctx, "flexible", "rigid", p) for p in ctx.points], axis=0)[keep]
+    return float(np.corrcoef(_rank(ctx.speeds_m_s[keep]), _rank(mean))[0, 1])
+
+
+def m_increase_speed_rank_correlation(ctx):
+    # "more affected" as the absolute increase flexible - rigid of the index (mean over A-F),
+    # the third declared metric of faster_more_affected
+    inc = np.mean([ctx.sweep("flexible")[p] - ctx.sweep("rigid")[p] for p in ctx.points], axis=0)
+    return float(np.corrcoef(_rank(ctx.speeds_m_s), _rank(inc))[0, 1])
+
+
 def m_correlated_worst_all(ctx):
     return _fraction(ctx, "flexible", tuple(ctx.points), lambda c, u, q: (c >= q) & (c >= u))
 

@@ -27,10 +27,11 @@ factorial. The cost is kept low by the structure of the model:
 The shared models and responses are :class:`railride.replication.bank.Bank`; the scan, the
 scores and the verdict classes are :mod:`railride.replication.scan`.
 
-The default reading is chosen by :func:`choose_default` with the rule written in
-docs/errata.md before the scan was first run: most independent claims passed, then the
-fewest factors away from their preferred (first) level, then the order of :data:`LEVELS`.
-The identification claims do not enter it.
+The default reading is chosen by :func:`railride.replication.selection.choose_default`
+with the rule of docs/errata.md R: identification first (the readings that reproduce the
+identification claims), then the fewest factors away from their preferred (first) level, then
+the smallest identification error, then the order of :data:`LEVELS`. The independent claims do
+not enter it.
 """
 
 from __future__ import annotations
@@ -525,20 +526,13 @@ def _speeds(step: float) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------- the chosen reading
-#: The default reading: :func:`choose_default` on the full scan of every claim of
-#: data/targets/claims.csv (the workflow's ``readings`` rule recomputes it and stops if it
-#: differs, so that this constant, the claims' ``expected`` and ``verdict`` columns and the
-#: tests cannot drift from the scan).
-DEFAULT_READING = Reading(
-    direction="trailing",
-    y_side_m="1.1",
-    cross_level="quartered",
-    amplitude="fra6",
-    bending_mass_ratio="0.5",
-    arm_b_m="1.1",
-    ride_index="rms_4_20",
-    speed_step_m_s="1",
-)
+#: The default reading: :func:`railride.replication.selection.choose_default` on the full scan
+#: of every claim of data/targets/claims.csv (identification first: inside the readings that
+#: reproduce the identification claims, the fewest departures from the preferred levels, then
+#: the smallest identification error). The workflow's ``readings`` rule recomputes it and stops
+#: if it differs, so that this constant, the claims' ``expected`` and ``verdict`` columns and the
+#: tests cannot drift from the scan. It is every preferred level on the paper's 1 m/s grid.
+DEFAULT_READING = Reading()
 
 
 #: The reading of the pipeline's inputs (config/config.yaml, data/vehicles/): every factor at

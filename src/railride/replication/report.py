@@ -12,7 +12,6 @@ import html
 import pandas as pd
 
 from ..report import markdown_table
-from .claims import _scores
 
 __all__ = [
     "VERDICT_COLUMNS",
@@ -47,23 +46,32 @@ def _cells(r, columns) -> list[str]:
     return [test if key == "test" else str(r[key]) for key, _ in columns]
 
 
+def _count(frame: pd.DataFrame, role: str, status: str) -> tuple[int, int]:
+    part = frame[frame.role == role]
+    return int((part[status] == "pass").sum()), len(part)
+
+
 def _headline(frame: pd.DataFrame, default_label: str | None) -> list[str]:
     lines = []
-    if "default_status" in frame.columns:
-        n_ind, t_ind, n_id, t_id = _scores(frame, "default_status")
+    for status, where in (
+        ("default_status", f"At the default reading ({default_label})"),
+        ("status", "At the pipeline's inputs (config/config.yaml, data/vehicles/)"),
+    ):
+        if status not in frame.columns:
+            continue
+        n_ind, t_ind = _count(frame, "check", status)
+        n_id, t_id = _count(frame, "identification", status)
+        n_c, t_c = _count(frame, "consistency", status)
         lines.append(
-            f"At the default reading ({default_label}): independent claims reproduced "
-            f"**{n_ind} of {t_ind}**, identification claims {n_id} of {t_id}."
+            f"{where}: independent claims reproduced **{n_ind} of {t_ind}**, identification "
+            f"claims {n_id} of {t_id}, consistency checks {n_c} of {t_c}."
         )
-    n_ind, t_ind, n_id, t_id = _scores(frame)
-    lines.append(
-        f"At the pipeline's inputs (config/config.yaml, data/vehicles/): independent "
-        f"**{n_ind} of {t_ind}**, identification {n_id} of {t_id}."
-    )
     return lines
 
 
-def render_markdown(frame: pd.DataFrame, extra: str = "", default_label: str | None = None) -> str:
+def render_markdown(
+    frame: pd.DataFrame, extra: str = "", default_label: str | None = None, headline: str = ""
+) -> str:
     """A readable validation report from :func:`evaluate_claims`' table.
 
     Parameters
@@ -75,6 +83,10 @@ def render_markdown(frame: pd.DataFrame, extra: str = "", default_label: str | N
         Markdown appended, e.g. :func:`railride.replication.scan_report.render_scan_markdown`.
     default_label : str, optional
         The default reading's label, for the headline.
+    headline : str
+        Markdown put first, before the scores and the table (e.g.
+        :func:`railride.replication.scan_report.render_headline`: the identified set, the
+        default and its scores with their selection noise).
 
     Returns
     -------
@@ -83,15 +95,19 @@ def render_markdown(frame: pd.DataFrame, extra: str = "", default_label: str | N
     """
     columns = _columns(frame)
     lines = ["# Validation against the paper's statements", ""]
+    if headline:
+        lines += [headline.rstrip("\n"), "", "## The claims", ""]
     for h in _headline(frame, default_label):
         lines += [h, ""]
     lines += [
         (
             "Identification claims (role `identification`) were used to identify the index and "
-            "the spectrum (docs/errata.md E8) and are scored apart. `test`: rel/abs = "
-            "relative/absolute tolerance on the paper's value, le/ge = our value at most / at "
-            "least the paper's value plus/minus the tolerance. `verdict class` over all declared "
-            "readings (docs/errata.md R): robust, reading-dependent or irreconcilable."
+            "the spectrum (docs/errata.md E8) and choose the default reading; consistency checks "
+            "(role `consistency`: arithmetic or true by construction) and declared metric "
+            "variants (role `variant`) are scored apart. `test`: rel/abs = relative/absolute "
+            "tolerance on the paper's value, le/ge = our value at most / at least the paper's "
+            "value plus/minus the tolerance. `verdict class` over the declared ranges "
+            "(docs/errata.md R): robust, reading-dependent, irreconcilable or impossible."
         ),
         "",
     ]
@@ -219,8 +235,13 @@ def verdict_table(validation: pd.DataFrame, claims: pd.DataFrame | None = None) 
         claim = claim.where(quantity.str.strip() == "", claim + " [" + quantity + "]")
     verdict = cols["verdict"].map(lambda s: _VERDICT_WORDS.get(s.strip().lower(), s))
     if "role" in validation.columns:
-        ident = validation["role"].astype(str).str.strip().str.lower() == "identification"
-        verdict = verdict.where(~ident, verdict + " (identification)")
+        role = validation["role"].astype(str).str.strip().str.lower()
+        for name, note in (
+            ("identification", " (identification)"),
+            ("consistency", " (consistency check)"),
+            ("variant", " (declared metric variant)"),
+        ):
+            verdict = verdict.where(role != name, verdict + note)
     return pd.DataFrame(
         {
             "section": cols["section"],

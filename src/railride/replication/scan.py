@@ -3,9 +3,9 @@
 :func:`scan` evaluates every claim of ``data/targets/claims.csv`` in every reading of
 :func:`railride.replication.readings.all_readings` through a :class:`ReadingContext` per
 reading on one shared :class:`railride.replication.bank.Bank`. :func:`scores` counts the
-claims each reading passes, :func:`choose_default` picks the default reading by the rule
-written in docs/errata.md before the scan was first run, :func:`verdict_classes` classes each
-claim over all readings, :func:`y_scan` scans the side-wall y continuously.
+claims each reading passes and :func:`choose_default` picks the default reading inside the
+identified set (both from :mod:`railride.replication.selection`), :func:`verdict_classes`
+classes each claim over all readings, :func:`y_scan` scans the side-wall y continuously.
 """
 
 from __future__ import annotations
@@ -35,12 +35,15 @@ from .readings import (
     reading_points,
     reading_spectrum,
 )
+from .selection import choose_default, identified_set, scores
 
 __all__ = [
     "ReadingContext",
     "choose_default",
+    "identified_set",
     "read_scan",
     "scan",
+    "scores",
     "verdict_classes",
     "y_scan",
 ]
@@ -158,11 +161,27 @@ class ReadingContext(ClaimContext):
         key = ("sweep", body)
         if key not in self._cache:  # every coherence model at once
             src = "rigid" if body == "rigid_no_roll" else body
-            comps = self.bank.sweeps(self._vehicle, src)
             names, xi, y = self._point_arrays(body)
-            c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
-            mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
-            q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
+            # the y-free part, shared by every reading and side-wall y with the same model,
+            # speeds, points' x, weighting and spectrum scaling
+            qkey = (
+                "q",
+                id(self._vehicle),
+                src,
+                self._weight,
+                self._iv.tobytes(),
+                tuple(xi),
+                self._shape,
+                self._av,
+                self._ac,
+            )
+            q = self.bank._cache.get(qkey)
+            if q is None:
+                comps = self.bank.sweeps(self._vehicle, src)
+                c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
+                mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
+                q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
+                self.bank._cache[qkey] = q
             ms = self._transform(
                 q[:, :, 0] + 2.0 * y[:, None] * q[:, :, 1] + (y * y)[:, None] * q[:, :, 2]
             )
@@ -357,61 +376,6 @@ def read_scan(path: str | Path) -> pd.DataFrame:
     return pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
 
 
-def scores(scan_frame: pd.DataFrame) -> pd.DataFrame:
-    """Per reading: independent claims passed, identification claims passed, the largest
-    relative error of the identification claims, and the factor levels; ranked."""
-    g = scan_frame.groupby("reading")
-    ind = scan_frame[scan_frame.role == "check"].groupby("reading")["pass"].sum()
-    ide = scan_frame[scan_frame.role == "identification"].groupby("reading")
-    out = g[list(FACTORS)].first()
-    out["independent"] = ind.reindex(out.index).fillna(0).astype(int)
-    out["identification"] = ide["pass"].sum().reindex(out.index).fillna(0).astype(int)
-    out["identification_error"] = ide["error"].max().reindex(out.index)
-    out["departures"] = [
-        Reading([row[f] for f in FACTORS]).departures() for _, row in out.iterrows()
-    ]
-    out = out.sort_values(
-        ["independent", "departures", "reading"], ascending=[False, True, True], kind="stable"
-    )
-    out.insert(0, "rank", np.arange(1, len(out) + 1))
-    return out.reset_index()
-
-
-def choose_default(scan_frame: pd.DataFrame) -> tuple[Reading, dict]:
-    """The default reading by the rule of docs/errata.md (written before the first scan).
-
-    1. the most independent claims (``role = check``) passed;
-    2. among those, the fewest factors away from their preferred (first) level;
-    3. then the first in the order of :data:`LEVELS` (the full factorial's order).
-
-    The identification claims do not enter.
-
-    Parameters
-    ----------
-    scan_frame : DataFrame
-        A :func:`scan`.
-
-    Returns
-    -------
-    (Reading, dict)
-        The reading and the tie counts (``independent``, ``tied_on_independent``,
-        ``tied_after_departures``, ``readings``).
-    """
-    sc = scores(scan_frame)
-    best = int(sc["independent"].max())
-    top = sc[sc["independent"] == best]
-    closest = top[top["departures"] == top["departures"].min()]
-    row = closest.iloc[0]
-    reading = Reading([row[f] for f in FACTORS])
-    info = {
-        "independent": best,
-        "tied_on_independent": len(top),
-        "tied_after_departures": len(closest),
-        "readings": len(sc),
-    }
-    return reading, info
-
-
 def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
     """Per claim: ``robust``, ``reading-dependent`` or ``irreconcilable`` over the readings.
 
@@ -504,18 +468,26 @@ def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
     return out.sort_values(["claim_order", "rank"]).reset_index(drop=True)
 
 
-def check_against_table(scan_frame: pd.DataFrame, claims: pd.DataFrame) -> list[str]:
+def check_against_table(
+    scan_frame: pd.DataFrame, claims: pd.DataFrame, classes: pd.DataFrame | None = None
+) -> list[str]:
     """Disagreements between the scan and what the repository states: the default reading
-    (:data:`DEFAULT_READING`), the claims' ``verdict`` class and their ``expected`` outcome at
-    the default reading. Empty when everything agrees."""
+    (:data:`DEFAULT_READING`), the claims' ``verdict`` class (over the declared ranges when
+    ``classes``, :func:`railride.replication.regions.classify`, is given; else over the levels)
+    and their ``expected`` outcome at the default reading. Empty when everything agrees."""
     problems = []
-    chosen, _ = choose_default(scan_frame)
-    if chosen != DEFAULT_READING:
+    chosen, info = choose_default(scan_frame)
+    if chosen is None:
+        problems.append(
+            f"the identified set is empty: no reading of {info['readings']} reproduces every "
+            "identification claim, so there is no default reading"
+        )
+    elif chosen != DEFAULT_READING:
         problems.append(
             f"the rule chooses {chosen.label()}, railride.replication.readings.DEFAULT_READING is "
             f"{DEFAULT_READING.label()}"
         )
-    vc = verdict_classes(scan_frame).set_index("id")
+    vc = (verdict_classes(scan_frame) if classes is None else classes).set_index("id")
     k = all_readings().index(DEFAULT_READING) if DEFAULT_READING in all_readings() else None
     at = scan_frame[scan_frame["reading"] == k].set_index("id") if k is not None else None
     for _, row in claims.iterrows():
