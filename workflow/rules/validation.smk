@@ -12,7 +12,8 @@ rule validation:
         claims="data/targets/claims.csv",
         scan=rules.readings.output.scan,
         summary=rules.readings.output.summary,
-        lib=LIB_COMPUTE + VALIDATION_LIB + READINGS_LIB,
+        headline=rules.readings.output.headline,
+        lib=LIB_COMPUTE + VALIDATION_LIB + READINGS_LIB + SELECTION_LIB,
     output:
         csv="results/validation.csv",
         md=report(

@@ -1,10 +1,14 @@
-"""The readings scan: every claim in every declared reading (railride.replication.scan.scan).
+"""The readings scan: every claim in every declared reading (railride.replication.scan.scan),
+identification first (railride.replication.selection), the selection noise
+(railride.replication.noise) and each claim's class over the declared ranges with the side-wall
+y continuous (railride.replication.regions).
 
-Writes results/readings/{scan,scores,verdicts,y_scan}.csv, the Markdown section of
-results/validation.md (results/readings/summary.md), the scan figure (PNG, PDF) and its data
-(results/data/readings.csv), each atomically. Stops with a message if the scan disagrees with
-what the repository states (railride.replication.readings.DEFAULT_READING, the claims' ``verdict`` and
-``expected`` columns), so that a changed claim or model cannot leave a stale verdict behind.
+Writes results/readings/{scan,scores,verdicts,y_scan,y_joint,noise}.csv, the headline and the
+section of results/validation.md (results/readings/{headline,summary}.md), the scan figure
+(PNG, PDF) and its data (results/data/readings.csv), each atomically. Stops with a message if
+the scan disagrees with what the repository states (railride.replication.readings.DEFAULT_READING,
+the claims' ``verdict`` and ``expected`` columns), so that a changed claim or model cannot leave
+a stale verdict behind; an empty identified set stops it too, with that message.
 """
 
 from _common import save_figure, start_log, write_csv, write_text  # noqa: I001
@@ -13,15 +17,20 @@ import time
 
 import matplotlib
 import numpy as np
+import pandas as pd
 
 matplotlib.use("Agg")
 
 from railride.parameters import load_points, load_vehicle
 from railride.replication import bank as B
+from railride.replication import noise as NZ
 from railride.replication import plots as P
+from railride.replication import regions as G
 from railride.replication import scan as S
 from railride.replication import scan_report as SR
+from railride.replication import selection as SE
 from railride.replication.claims import load_claims
+from railride.replication.readings import PIPELINE_READING, all_readings
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = start_log(sm)
@@ -29,39 +38,67 @@ t0 = time.process_time()
 vehicle = load_vehicle(sm.input.vehicle, sm.input.modes)
 bank = B.Bank(vehicle, load_points(sm.input.points, vehicle))
 claims = load_claims(sm.input.claims)
+weights = SE.sentence_weights(claims, sm.input.sentences)
 memo = S._Memo()
 scan = S.scan(bank, claims, memo=memo)
-scores = S.scores(scan)
-verdicts = S.verdict_classes(scan)
-default, info = S.choose_default(scan)
-ys = sm.params.y_scan
-y_values = np.round(np.arange(ys["min_m"], ys["max_m"] + 0.5 * ys["step_m"], ys["step_m"]), 6)
-y_frame = S.y_scan(bank, default, claims, y_values)
+t_scan = time.process_time() - t0
+scores = SE.scores(scan, weights)
+default, info = SE.choose_default(scan)
+k_default = all_readings().index(default) if default is not None else None
+noise = NZ.noise_table(scan, scores, k_default, weights, seed=sm.params.seed)
+
+
+def grid(spec):
+    return np.round(
+        np.arange(spec["min_m"], spec["max_m"] + 0.5 * spec["step_m"], spec["step_m"]), 6
+    )
+
+
+y_values = grid(sm.params.y_scan)
+y_frame = S.y_scan(bank, default or PIPELINE_READING, claims, y_values)
+yj = sm.params.y_joint
+joint_y = np.union1d(
+    np.round(np.arange(yj["min_m"], yj["max_m"] + 1e-9, yj["step_m"]), 6), [yj["max_m"]]
+)
+joint_readings = [r for r in all_readings() if r.speed_step_m_s == yj["speed_step_m_s"]]
+joint = G.joint_y_scan(bank, claims, G.y_dependent(y_frame), joint_y, memo.deps, joint_readings)
+identified = scores.loc[scores["identified"], "reading"].tolist()
+classes = G.classify(scan, joint, claims, identified)
 cpu = time.process_time() - t0
 log.info(
     "readings: %d readings x %d claims; %d models, %d frequency responses; %d claim "
-    "evaluations (%d reused); default %s; %.1f s CPU",
+    "evaluations (%d reused); identified set %d; default %s; joint y scan %d points; "
+    "%.1f s CPU (level scan %.1f s)",
     scores.shape[0],
     len(claims),
     bank.counts["models"],
     bank.counts["frequency_responses"],
     memo.evaluations,
     memo.hits,
-    default.label(),
+    info["identified"],
+    default.label() if default is not None else "none",
+    len(joint),
     cpu,
+    t_scan,
 )
-problems = S.check_against_table(scan, claims)
+problems = S.check_against_table(scan, claims, classes)
 if problems:
     raise RuntimeError(
-        "the readings scan disagrees with the repository (update railride.replication.readings.DEFAULT_READING "
-        "or the 'expected' / 'verdict' columns of data/targets/claims.csv):\n  "
-        + "\n  ".join(problems)
+        "the readings scan disagrees with the repository (update "
+        "railride.replication.readings.DEFAULT_READING or the 'expected' / 'verdict' columns of "
+        "data/targets/claims.csv):\n  " + "\n  ".join(problems)
     )
+summary = SR.ScanSummary(
+    scan, claims, scores, default, noise, classes, y_frame, joint, float(weights.sum())
+)
 write_csv(scan, sm.output.scan)
 write_csv(scores, sm.output.scores)
-write_csv(verdicts, sm.output.verdicts)
+write_csv(classes, sm.output.verdicts)
 write_csv(y_frame, sm.output.y_scan)
-write_text(SR.render_scan_markdown(scan, claims, y_frame), sm.output.summary)
+write_csv(joint, sm.output.y_joint)
+write_csv(pd.DataFrame(noise), sm.output.noise)
+write_text(SR.render_headline(summary), sm.output.headline)
+write_text(SR.render_scan_markdown(summary), sm.output.summary)
 matrix = S.scan_matrix(scan)
 write_csv(matrix, sm.output.data)
 with matplotlib.rc_context(fname=sm.input.style):

@@ -1,0 +1,288 @@
+"""Continuous readings: each claim's pass region in the side-wall y, and its verdict class.
+
+The side-wall y of points B, D and F is a number with a declared range, the centre line to
+half the body width (:data:`Y_RANGE_M`), not just the two levels of the readings table. A
+claim that reads B, D or F is evaluated on a y grid at every combination of the other factors'
+levels (:func:`joint_y_scan`; a claim is computed once per combination of the levels it depends
+on, as in the level scan), and its class is taken over the level scan and that grid together
+(:func:`classify`):
+
+* ``robust``: passes everywhere in the declared ranges;
+* ``reading-dependent``: somewhere; the region is given as the levels every passing point
+  shares and the y intervals where it passes (:func:`y_intervals`);
+* ``irreconcilable``: nowhere in the declared ranges (the ranges searched are stated);
+* ``impossible``: a derivation of docs/errata.md (column ``impossible_by``) proves it fails
+  in every reading of the model; the scan must agree (it never passes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+from .bank import Bank
+from .claims import judge
+from .readings import FACTORS, Reading, all_readings
+
+__all__ = [
+    "Y_RANGE_M",
+    "classify",
+    "joint_y_scan",
+    "y_dependent",
+    "y_intervals",
+]
+
+#: The declared range of the side-wall y, m: the centre line to half the series-100 body
+#: width (3.38 m, errata E5). On the centre line itself (y = 0) B, D, F coincide with A, C, E
+#: and the torsion's effect there is zero to round-off, so the joint grid starts above it.
+Y_RANGE_M = (0.0, 1.69)
+
+
+def y_dependent(y_frame: pd.DataFrame) -> list[str]:
+    """The claims whose value changes with the side-wall y in a y scan of one reading.
+
+    Parameters
+    ----------
+    y_frame : DataFrame
+        :func:`railride.replication.scan.y_scan` (``y_m, id, value``).
+
+    Returns
+    -------
+    list of str
+        Claim ids, in the scan's order.
+    """
+    out = []
+    for cid, part in y_frame.groupby("id", sort=False):
+        if part["value"].nunique() > 1:
+            out.append(cid)
+    return out
+
+
+def joint_y_scan(
+    bank: Bank,
+    claims: pd.DataFrame,
+    ids: Sequence[str],
+    y_values_m: Sequence[float],
+    deps: dict[str, tuple[str, ...]],
+    readings: Sequence[Reading] | None = None,
+) -> pd.DataFrame:
+    """The claims ``ids`` on a y grid at every combination of the other factors' levels.
+
+    Parameters
+    ----------
+    bank : Bank
+        The shared models and responses.
+    claims : DataFrame
+        The claims table.
+    ids : sequence of str
+        The claims to scan (those that read B, D or F: :func:`y_dependent`).
+    y_values_m : sequence of float
+        Side-wall |y| values, m.
+    deps : dict of str to tuple of str
+        Per claim, the factors its value depends on (the level scan's memo): a claim is
+        computed once per combination of those levels (other than y) and y.
+    readings : sequence of Reading, optional
+        The readings whose non-y levels are scanned (default: all; y levels are ignored).
+
+    Returns
+    -------
+    DataFrame
+        Tidy: the factor levels (``y_side_m`` empty), ``y_m``, ``id``, ``value``, ``pass``,
+        ``error``.
+    """
+    from .scan import ReadingContext, _claim_list, _fmt  # the scan's own context and format
+
+    readings = all_readings() if readings is None else list(readings)
+    items = [it for it in _claim_list(claims) if it[0] in set(ids)]
+    others = [f for f in FACTORS if f != "y_side_m"]
+    combos = list(dict.fromkeys(r.replace(y_side_m=FACTORS["y_side_m"][0]) for r in readings))
+    cache: dict[tuple, tuple] = {}
+    cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
+    for r in combos:
+        levels = r.as_dict()
+        for y in y_values_m:
+            ctx = None
+            for cid, fn, ref, op, tol in items:
+                key = (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
+                if key not in cache:
+                    if ctx is None:
+                        ctx = ReadingContext(bank, r)
+                        ctx.set_side_wall_y(float(y))
+                    value = fn(ctx)
+                    ok, err = judge(value, ref, op, tol)
+                    cache[key] = (_fmt(value), ok, err)
+                v, ok, err = cache[key]
+                for f in others:
+                    cols[f].append(levels[f])
+                cols["y_m"].append(float(y))
+                cols["id"].append(cid)
+                cols["value"].append(v)
+                cols["pass"].append(ok)
+                cols["error"].append(err)
+    return pd.DataFrame(cols)
+
+
+def y_intervals(ys: np.ndarray, ok: np.ndarray) -> list[tuple[float, float]]:
+    """The runs of consecutive passing grid values, as (first, last) y pairs.
+
+    Parameters
+    ----------
+    ys : ndarray
+        Increasing y values, m.
+    ok : ndarray of bool
+        Whether the claim passes at each.
+
+    Returns
+    -------
+    list of (float, float)
+        Closed intervals of grid values, m.
+    """
+    out, start = [], None
+    for k, (y, good) in enumerate(zip(ys, ok)):
+        if good and start is None:
+            start = float(y)
+        if start is not None and (not good or k == len(ys) - 1):
+            out.append((start, float(y if good else ys[k - 1])))
+            start = None
+    return out
+
+
+def describe_intervals(iv: list[tuple[float, float]], lo: float, hi: float) -> str:
+    """Intervals of y as text: ``y <= 0.51 m``, ``y >= 1.2 m``, ``0.3 <= y <= 0.9 m``, ``any y``.
+
+    Parameters
+    ----------
+    iv : list of (float, float)
+        Intervals, m (:func:`y_intervals`).
+    lo, hi : float
+        The scanned range, m.
+
+    Returns
+    -------
+    str
+    """
+    if not iv:
+        return "no y"
+    parts = []
+    for a, b in iv:
+        if a <= lo + 1e-9 and b >= hi - 1e-9:
+            return "any y"
+        if a <= lo + 1e-9:
+            parts.append(f"y <= {b:.2f} m")
+        elif b >= hi - 1e-9:
+            parts.append(f"y >= {a:.2f} m")
+        elif a == b:
+            parts.append(f"y = {a:.2f} m")
+        else:
+            parts.append(f"{a:.2f} <= y <= {b:.2f} m")
+    return " or ".join(parts)
+
+
+def classify(
+    scan_frame: pd.DataFrame,
+    joint: pd.DataFrame | None,
+    claims: pd.DataFrame,
+    identified: Sequence[int] = (),
+) -> pd.DataFrame:
+    """Each claim's verdict class over the declared ranges, its region, and its class inside
+    the identified set.
+
+    Parameters
+    ----------
+    scan_frame : DataFrame
+        The level scan (:func:`railride.replication.scan.scan`).
+    joint : DataFrame or None
+        :func:`joint_y_scan` (None: the levels only).
+    claims : DataFrame
+        The claims table (``id``, ``role``, optional ``impossible_by``).
+    identified : sequence of int
+        The ``reading`` positions of the identified set.
+
+    Returns
+    -------
+    DataFrame
+        Columns ``id, role, verdict, verdict_levels, passes, readings, necessary, exactly,
+        y_region, searched, identified_verdict, identified_passes, impossible_by``.
+
+    Raises
+    ------
+    ValueError
+        If a claim marked ``impossible_by`` passes somewhere in the scan (the derivation and
+        the model disagree).
+    """
+    from .scan import verdict_classes
+
+    levels = verdict_classes(scan_frame).set_index("id")
+    imp = (
+        dict(zip(claims["id"], claims["impossible_by"]))
+        if "impossible_by" in claims.columns
+        else {}
+    )
+    ident = scan_frame[scan_frame["reading"].isin(list(identified))]
+    rows = []
+    for cid, lv in levels.iterrows():
+        ok_lv = scan_frame.loc[scan_frame["id"] == cid, "pass"].to_numpy(bool)
+        jpart = joint[joint["id"] == cid] if joint is not None else None
+        has_y = jpart is not None and len(jpart) > 0
+        ok_all = np.concatenate([ok_lv, jpart["pass"].to_numpy(bool)]) if has_y else ok_lv
+        n, N = int(ok_all.sum()), ok_all.size
+        cls = "robust" if n == N else ("irreconcilable" if n == 0 else "reading-dependent")
+        by = str(imp.get(cid, "") or "")
+        if by:
+            if n:
+                raise ValueError(f"{cid}: impossible by {by}, yet it passes in {n} of {N} points")
+            cls = "impossible"
+        y_region, necessary = "", lv["necessary"]
+        if has_y:
+            ys = np.unique(jpart["y_m"].to_numpy(float))
+            ok_y = jpart.groupby("y_m")["pass"].any().reindex(ys).to_numpy(bool)
+            y_region = describe_intervals(y_intervals(ys, ok_y), ys[0], ys[-1])
+            if cls == "reading-dependent":
+                passing = jpart[jpart["pass"].to_numpy(bool)]
+                lv_pass = scan_frame[(scan_frame["id"] == cid) & scan_frame["pass"]]
+                need = []
+                for f, names in FACTORS.items():
+                    # a factor the y grid did not cover at every level says nothing
+                    if f == "y_side_m" or (len(passing) and jpart[f].nunique() < len(names)):
+                        continue
+                    got = set(passing[f]) | set(lv_pass[f])
+                    if len(got) < len(names):
+                        need.append(f"{f} in {{{', '.join(x for x in names if x in got)}}}")
+                necessary = "; ".join(need)
+        searched = f"{lv['readings']} readings" + (
+            f" and y in {jpart['y_m'].min():g}-{jpart['y_m'].max():g} m on "
+            f"{jpart['y_m'].nunique()} values at each of "
+            f"{len(jpart) // max(jpart['y_m'].nunique(), 1)} combinations of the other levels"
+            if has_y
+            else ""
+        )
+        ip = ident.loc[ident["id"] == cid, "pass"].to_numpy(bool)
+        icls = (
+            "empty set"
+            if ip.size == 0
+            else (
+                "robust"
+                if ip.all()
+                else ("irreconcilable" if not ip.any() else "reading-dependent")
+            )
+        )
+        rows.append(
+            {
+                "id": cid,
+                "role": lv["role"],
+                "verdict": cls,
+                "verdict_levels": lv["verdict"],
+                "passes": int(lv["passes"]),
+                "readings": int(lv["readings"]),
+                "necessary": necessary,
+                "exactly": lv["exactly"] if not has_y else "",
+                "y_region": y_region,
+                "searched": searched,
+                "identified_verdict": icls,
+                "identified_passes": f"{int(ip.sum())} of {ip.size}",
+                "impossible_by": by,
+            }
+        )
+    return pd.DataFrame(rows)
