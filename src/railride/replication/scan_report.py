@@ -278,6 +278,15 @@ def _verdicts(s: ScanSummary) -> list[str]:
         "y from the centre line to half the body width. Beside it the class over the levels "
         "alone and inside the identified set."
     )
+    if s.joint is not None and len(s.joint):
+        ys = np.unique(s.joint["y_m"].to_numpy(float))
+        lines.append("")
+        lines.append(
+            f"The side-wall y is scanned jointly with every combination of the other levels on "
+            f"{len(ys)} values, {ys[0]:g}-{ys[-1]:g} m in steps of {np.diff(ys).max():.2g} m "
+            "(`results/readings/y_joint.csv`): a region's edge is known to one step; the fine "
+            "scan at the default reading below gives it to 0.01 m there."
+        )
     lines.append("")
     changed = vc[vc["verdict"] != vc["verdict_levels"]]
     if len(changed):
@@ -324,18 +333,24 @@ def _y_section(s: ScanSummary) -> list[str]:
     if s.y_frame is None or not len(s.y_frame):
         return []
     lines = ["", "### Side-wall y at the default reading", ""]
+    # on the centre line itself B, D, F are A, C, E: a torsion or roll ratio there is round-off
+    frame = s.y_frame[s.y_frame["y_m"] > 0.0]
+    ys_all = np.unique(frame["y_m"])
     lines.append(
         "Claims whose verdict changes with the side-wall y of B, D, F "
-        f"({Y_RANGE_M[0]:g}-{Y_RANGE_M[1]:g} m, step "
-        f"{np.diff(np.unique(s.y_frame['y_m']))[0]:.2g} m), the rest of the default reading kept:"
+        f"({ys_all[0]:g}-{ys_all[-1]:g} m, step {np.diff(ys_all).min():.2g} m; y = 0, where B, "
+        "D, F are A, C, E and a torsion ratio is round-off, left out), the rest of the default "
+        "reading kept:"
     )
     lines.append("")
-    for cid, part in s.y_frame.groupby("id", sort=False):
+    for cid, part in frame.groupby("id", sort=False):
         ok = part["pass"].to_numpy(bool)
         if ok.all() or not ok.any():
             continue
         ys = part["y_m"].to_numpy()
-        lines.append(f"* {cid}: passes for {describe_intervals(y_intervals(ys, ok), *Y_RANGE_M)}")
+        lines.append(
+            f"* {cid}: passes for {describe_intervals(y_intervals(ys, ok), ys[0], Y_RANGE_M[1])}"
+        )
     return lines
 
 
