@@ -13,7 +13,8 @@ interpreter start), computing, building the Figure, laying it out, PNG and PDF s
 writing and the rest (the split is proportional to the profiled times, applied to the
 unprofiled CPU time; an import made lazily inside the computing counts in both). Snakemake's own
 share is the run's CPU time minus the jobs' (it includes the shells that start the jobs).
-Also: ``snakemake -n`` (parsing and the DAG: the fixed cost of any invocation) and the per-
+Per job, its wall time inside the runs (snakemake's timestamps, 1 s resolution). Also:
+``snakemake -n`` (parsing and the DAG: the fixed cost of any invocation) and the per-
 figure target ``snakemake --cores 2 fig13`` (the jobs it runs: only what Fig. 13 needs).
 
 Run:  .venv/bin/python benchmarks/bench_pipeline.py [--runs 5] [--rev REV]  (~2 min)
@@ -169,6 +170,29 @@ def _jobs(stderr: str) -> list[str]:
     return re.findall(r"^(?:local)?rule (\w+):$", stderr, flags=re.MULTILINE)
 
 
+_STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
+
+
+def _rule_walls(stderr: str) -> dict[str, float]:
+    """Wall time of each job of a run, s, from snakemake's timestamps (1 s resolution): the
+    stamp before ``rule X:`` to the stamp before ``Finished jobid: N (Rule: X)``."""
+    start: dict[str, float] = {}
+    out: dict[str, float] = {}
+    stamp = None
+    for line in stderr.splitlines():
+        m = _STAMP.match(line.strip())
+        if m:
+            stamp = time.mktime(time.strptime(m.group(1), "%a %b %d %H:%M:%S %Y"))
+            continue
+        m = re.match(r"^(?:local)?rule (\w+):$", line.strip())
+        if m and stamp is not None:
+            start[m.group(1)] = stamp
+        m = re.search(r"Finished jobid: \d+ \(Rule: (\w+)\)", line)
+        if m and stamp is not None and m.group(1) in start:
+            out[m.group(1)] = stamp - start[m.group(1)]
+    return out
+
+
 def _script_rule(path: Path) -> str:
     """The rule of a retained job script, from the log path in its pickled inputs."""
     m = re.search(rb"results/logs/(\w+)\.log", path.read_bytes())
@@ -220,12 +244,15 @@ def main() -> None:
         t_dry = [_run(tree, "-n", "-q")[0] for _ in range(3)]
         walls, cpus = [], []
         jobs: list[str] = []
+        rule_walls: dict[str, list[float]] = {}
         for _ in range(args.runs):
             _clean(tree)
             wall, cpu, err = _run(tree, "--cores", "2")
             walls.append(wall)
             cpus.append(cpu)
             jobs = _jobs(err)
+            for rule, w in _rule_walls(err).items():
+                rule_walls.setdefault(rule, []).append(w)
         load_after = os.getloadavg()
         print(f"# load average after the runs: {load_after[0]:.2f} {load_after[1]:.2f}")
         print()
@@ -238,6 +265,11 @@ def main() -> None:
         _clean(tree)
         _, _, err = _run(tree, "--cores", "2", "fig13")
         print(f"| `snakemake --cores 2 fig13`, clean: jobs | {', '.join(_jobs(err))} |")
+        print()
+        print("| job | wall in the run, s (median, min-max; 1 s resolution) |")
+        print("|---|---|")
+        for rule, ws in sorted(rule_walls.items(), key=lambda kv: -statistics.median(kv[1])):
+            print(f"| {rule} | {_fmt_range(ws)} |")
         if args.no_profile:
             return
         _clean(tree)
