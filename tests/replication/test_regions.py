@@ -126,3 +126,18 @@ def test_y_intervals_and_their_text():
     assert G.describe_intervals([(0.3, 0.5)], 0.1, 0.9) == "0.30 <= y <= 0.50 m"
     assert G.describe_intervals([(0.1, 0.9)], 0.1, 0.9) == "any y"
     assert G.describe_intervals([], 0.1, 0.9) == "no y"
+
+
+def test_the_joint_scan_takes_the_level_scan_values_at_a_level_unchanged(bank):
+    # Oracle: the same claims computed afresh at every y: at y = 1.1 and 1.69 m (levels of
+    # y_side_m) the joint scan reuses the level scan's rows; the two must agree exactly.
+    ids = ["fig8_torsion_D", "fig15_correlated_worst", "sidewall_above_centre"]
+    claims = CLAIMS.loc[ids].reset_index(drop=True)
+    readings = [R.DEFAULT_READING, R.DEFAULT_READING.replace(y_side_m="1.1")]
+    memo = S._Memo()
+    level = S.scan(bank, claims, readings, memo=memo)
+    ys = [0.5, 1.1, 1.69]
+    fresh = G.joint_y_scan(bank, claims, ids, ys, memo.deps, readings[:1])
+    reused = G.joint_y_scan(bank, claims, ids, ys, memo.deps, readings[:1], level)
+    pd.testing.assert_frame_equal(fresh, reused, check_exact=True)
+    assert len(fresh) == len(ids) * len(ys)

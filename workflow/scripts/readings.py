@@ -61,7 +61,9 @@ joint_y = np.union1d(
     np.round(np.arange(yj["min_m"], yj["max_m"] + 1e-9, yj["step_m"]), 6), [yj["max_m"]]
 )
 joint_readings = [r for r in all_readings() if r.speed_step_m_s == yj["speed_step_m_s"]]
-joint = G.joint_y_scan(bank, claims, G.y_dependent(y_frame), joint_y, memo.deps, joint_readings)
+joint = G.joint_y_scan(
+    bank, claims, G.y_dependent(y_frame), joint_y, memo.deps, joint_readings, scan
+)
 identified = scores.loc[scores["identified"], "reading"].tolist()
 classes = G.classify(scan, joint, claims, identified)
 cpu = time.process_time() - t0

@@ -67,6 +67,7 @@ def joint_y_scan(
     y_values_m: Sequence[float],
     deps: dict[str, tuple[str, ...]],
     readings: Sequence[Reading] | None = None,
+    scan_frame: pd.DataFrame | None = None,
 ) -> pd.DataFrame:
     """The claims ``ids`` on a y grid at every combination of the other factors' levels.
 
@@ -85,6 +86,10 @@ def joint_y_scan(
         computed once per combination of those levels (other than y) and y.
     readings : sequence of Reading, optional
         The readings whose non-y levels are scanned (default: all; y levels are ignored).
+    scan_frame : DataFrame, optional
+        The level scan (:func:`railride.replication.scan.scan`): at a grid y equal to a level
+        of ``y_side_m`` its values are taken instead of computed again (the same computation:
+        the side-wall y enters only through the points' y).
 
     Returns
     -------
@@ -99,6 +104,18 @@ def joint_y_scan(
     others = [f for f in FACTORS if f != "y_side_m"]
     combos = list(dict.fromkeys(r.replace(y_side_m=FACTORS["y_side_m"][0]) for r in readings))
     cache: dict[tuple, tuple] = {}
+    if scan_frame is not None:
+        ys = {float(y) for y in y_values_m}
+        steps = {r.speed_step_m_s for r in readings}
+        part = scan_frame[
+            scan_frame["id"].isin(set(ids))
+            & scan_frame["speed_step_m_s"].isin(steps)
+            & scan_frame["y_side_m"].astype(float).isin(ys)
+        ]
+        for r in part.to_dict("records"):
+            cid = r["id"]
+            key = (cid, float(r["y_side_m"])) + tuple(r[f] for f in deps[cid] if f != "y_side_m")
+            cache[key] = (r["value"], bool(r["pass"]), float(r["error"]))
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
     for r in combos:
         levels = r.as_dict()

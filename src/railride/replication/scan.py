@@ -152,9 +152,13 @@ class ReadingContext(ClaimContext):
         return k
 
     def _point_arrays(self, body: str):
-        xi = [self.bank.x_index(p.x_m) for p in self._points.values()]
-        y = np.array([0.0 if body == "rigid_no_roll" else p.y_m for p in self._points.values()])
-        return list(self._points), xi, y
+        # names, x indices and y of the points, once per points (set_side_wall_y resets them)
+        key = ("points", body == "rigid_no_roll")
+        if key not in self._cache:
+            xi = [self.bank.x_index(p.x_m) for p in self._points.values()]
+            y = np.array([0.0 if body == "rigid_no_roll" else p.y_m for p in self._points.values()])
+            self._cache[key] = (list(self._points), xi, y)
+        return self._cache[key]
 
     def sweep(self, body: str, coherence: str = "partial") -> dict[str, np.ndarray]:
         self.touched.add("sweep")
