@@ -82,6 +82,11 @@ class ScanSummary:
         return None
 
 
+def _n(x: float) -> str:
+    """A score: a whole number as such, a fraction of votes to 2 decimals."""
+    return f"{x:.0f}" if abs(x - round(x)) < 1e-9 else f"{x:.2f}"
+
+
 def _pct(x: float) -> str:
     return f"{100 * x:.1f} %"
 
@@ -91,7 +96,7 @@ def _noise_sentence(nr: dict | None, unit: str) -> str:
         return "no readings"
     return (
         f"{nr['readings']} readings, {nr['varying']} of {nr['claims']} claims vary; scores "
-        f"{nr['low']:g}-{nr['high']:g} {unit}, mean {nr['mean']:.2f}, sd {nr['sd']:.2f}; the best "
+        f"{_n(nr['low'])}-{_n(nr['high'])} {unit}, mean {nr['mean']:.2f}, sd {nr['sd']:.2f}; the best "
         f"is {nr['best_gain']:.2f} above the mean where chance alone gives "
         f"{nr['expected_max_gain']:.2f} (effective number of readings {nr['m_eff']:.1f}); "
         f"split-half: the readings best on one half score {nr['split_half_gain']:+.2f} +- "
@@ -169,13 +174,13 @@ def render_headline(s: ScanSummary) -> str:
                 f"readings in {_pct(na['focus_best_share'])}."
             )
             lines.append(
-                f"* Best independent score inside the set: **{nr['high']:g} of {n_chk}** "
+                f"* Best independent score inside the set: **{_n(nr['high'])} of {n_chk}** "
                 f"({nr['counts'].split(';')[0].split(':')[1].strip()} readings). Noise: "
                 + _noise_sentence(nr, "claims")
                 + "."
             )
         lines.append(
-            f"* Over all readings, for comparison: best **{na['high']:g} of {n_chk}**. Noise: "
+            f"* Over all readings, for comparison: best **{_n(na['high'])} of {n_chk}**. Noise: "
             + _noise_sentence(na, "claims")
             + "."
         )
@@ -202,7 +207,7 @@ def _noise_table(s: ScanSummary) -> list[str]:
                 r["readings"],
                 r["varying"],
                 f"{r['mean']:.2f} +- {r['sd']:.2f}",
-                f"{r['low']:g}-{r['high']:g}",
+                f"{_n(r['low'])}-{_n(r['high'])}",
                 f"{r['best_gain']:.2f}",
                 f"{r['expected_max_gain']:.2f}",
                 f"{r['m_eff']:.1f}",
