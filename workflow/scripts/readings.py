@@ -12,6 +12,7 @@ a stale verdict behind; an empty identified set stops it too, with that message.
 """
 
 from _common import save_figure, start_log, write_csv, write_text  # noqa: I001
+from _draw import freeze_layout
 
 import time
 
@@ -41,11 +42,14 @@ claims = load_claims(sm.input.claims)
 weights = SE.sentence_weights(claims, sm.input.sentences)
 memo = S._Memo()
 scan = S.scan(bank, claims, memo=memo)
-t_scan = time.process_time() - t0
+phases = {"level scan": time.process_time() - t0}
+t1 = time.process_time()
 scores = SE.scores(scan, weights)
 default, info = SE.choose_default(scan)
 k_default = all_readings().index(default) if default is not None else None
 noise = NZ.noise_table(scan, scores, k_default, weights, seed=sm.params.seed)
+phases["scores and noise"] = time.process_time() - t1
+t1 = time.process_time()
 
 
 def grid(spec):
@@ -56,6 +60,8 @@ def grid(spec):
 
 y_values = grid(sm.params.y_scan)
 y_frame = S.y_scan(bank, default or PIPELINE_READING, claims, y_values)
+phases["fine y scan"] = time.process_time() - t1
+t1 = time.process_time()
 yj = sm.params.y_joint
 joint_y = np.union1d(
     np.round(np.arange(yj["min_m"], yj["max_m"] + 1e-9, yj["step_m"]), 6), [yj["max_m"]]
@@ -64,13 +70,16 @@ joint_readings = [r for r in all_readings() if r.speed_step_m_s == yj["speed_ste
 joint = G.joint_y_scan(
     bank, claims, G.y_dependent(y_frame), joint_y, memo.deps, joint_readings, scan
 )
+phases["joint y scan"] = time.process_time() - t1
+t1 = time.process_time()
 identified = scores.loc[scores["identified"], "reading"].tolist()
 classes = G.classify(scan, joint, claims, identified)
+phases["classes"] = time.process_time() - t1
 cpu = time.process_time() - t0
 log.info(
     "readings: %d readings x %d claims; %d models, %d frequency responses; %d claim "
     "evaluations (%d reused); identified set %d; default %s; joint y scan %d points; "
-    "%.1f s CPU (level scan %.1f s)",
+    "%.1f s CPU (%s)",
     scores.shape[0],
     len(claims),
     bank.counts["models"],
@@ -81,7 +90,7 @@ log.info(
     default.label() if default is not None else "none",
     len(joint),
     cpu,
-    t_scan,
+    ", ".join(f"{k} {v:.1f} s" for k, v in phases.items()),
 )
 problems = S.check_against_table(scan, claims, classes)
 if problems:
@@ -104,5 +113,9 @@ write_text(SR.render_scan_markdown(summary), sm.output.summary)
 matrix = S.scan_matrix(scan)
 write_csv(matrix, sm.output.data)
 with matplotlib.rc_context(fname=sm.input.style):
-    save_figure(P.readings_scan(matrix), [sm.output.png, sm.output.pdf])
-log.info("readings: wrote %s and the figure", sm.output.scan)
+    fig = P.readings_scan(matrix)
+    freeze_layout(fig)  # one layout for both files, not one per save
+    save_figure(fig, [sm.output.png, sm.output.pdf])
+log.info(
+    "readings: wrote %s and the figure; %.1f s CPU in all", sm.output.scan, time.process_time() - t0
+)

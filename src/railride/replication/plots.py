@@ -875,8 +875,10 @@ def ride_coherence(frame: pd.DataFrame, marks_kmh: Sequence[float] | None = None
 
 
 def readings_scan(frame: pd.DataFrame) -> Figure:
-    """The readings scan: claims (rows, in the table's order) x readings (columns, ranked by
-    independent claims passed), green pass / red fail; identification claims hatched.
+    """The readings scan: claims (rows, in the table's order) x readings (columns: the
+    identified set first, the default in column 1, then the others ranked by independent
+    claims passed), green pass / red fail; identification claims starred, consistency checks
+    and declared metric variants marked.
 
     Parameters
     ----------
@@ -889,20 +891,34 @@ def readings_scan(frame: pd.DataFrame) -> Figure:
         The figure (matplotlib), not saved.
     """
     claims = frame.drop_duplicates("id").sort_values("claim_order")
-    n_c, n_r = len(claims), int(frame["rank"].max())
+    col = "column" if "column" in frame.columns else "rank"
+    n_c, n_r = len(claims), int(frame[col].max())
     grid = np.full((n_c, n_r), np.nan)
     row = {cid: k for k, cid in enumerate(claims["id"])}
-    grid[frame["id"].map(row).to_numpy(), frame["rank"].to_numpy() - 1] = frame["pass"].astype(
-        float
-    )
+    grid[frame["id"].map(row).to_numpy(), frame[col].to_numpy() - 1] = frame["pass"].astype(float)
     fig, axes = _figure(1, 1, figsize=(9.0, 0.13 * n_c + 1.6))
     ax = axes[0, 0]
     cmap = mpl.colors.ListedColormap(["#c0392b", "#27ae60"])
-    ax.imshow(grid, aspect="auto", cmap=cmap, vmin=0, vmax=1, interpolation="nearest")
+    # "none": the PDF embeds the 68 x 960 cells as they are, not resampled to the page
+    ax.imshow(grid, aspect="auto", cmap=cmap, vmin=0, vmax=1, interpolation="none")
     ax.set_yticks(range(n_c))
-    ident = set(claims.loc[claims["role"] == "identification", "id"])
-    ax.set_yticklabels([f"{c} *" if c in ident else c for c in claims["id"]], fontsize=5.5)
-    ax.set_xlabel("Reading, ranked by independent claims passed (1 = default)")
-    ax.set_title("Claims x declared readings: green pass, red fail (* identification)", loc="left")
+    mark = {"identification": " *", "consistency": " (c)", "variant": " (v)"}
+    roles = dict(zip(claims["id"], claims["role"]))
+    ax.set_yticklabels([c + mark.get(roles[c], "") for c in claims["id"]], fontsize=5.5)
+    if col == "column":
+        n_id = int(frame.drop_duplicates("reading")["identified"].sum())
+        if n_id:
+            ax.axvline(n_id - 0.5, color="black", lw=0.8)
+        ax.set_xlabel(
+            f"Reading: the identified set ({n_id}, left of the line; 1 = default), then the "
+            "others ranked by independent claims passed"
+        )
+    else:
+        ax.set_xlabel("Reading, ranked by independent claims passed")
+    ax.set_title(
+        "Claims x declared readings: green pass, red fail "
+        "(* identification, (c) consistency, (v) metric variant)",
+        loc="left",
+    )
     ax.grid(False)
     return fig

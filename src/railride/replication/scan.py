@@ -462,14 +462,21 @@ def y_scan(
 
 
 def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
-    """The data of the scan figure: one row per (claim, reading) with the reading's rank
-    (:func:`scores`) and the claim's position in the table: ``id, role, claim_order, reading,
-    rank, pass``."""
-    sc = scores(scan_frame)[["reading", "rank"]]
+    """The data of the scan figure: one row per (claim, reading) with the reading's rank by
+    independent claims passed (:func:`scores`), whether it is in the identified set, its
+    column in the figure (the identified set first in the rule's order, so column 1 is the
+    default, then the other readings by rank) and the claim's position in the table:
+    ``id, role, claim_order, reading, rank, identified, column, pass``."""
+    sc = scores(scan_frame)
+    first = identified_set(sc)["reading"].tolist()
+    rest = sc.loc[~sc["identified"], "reading"].tolist()  # already in rank order
+    column = {r: k + 1 for k, r in enumerate(first + rest)}
+    sc = sc[["reading", "rank", "identified"]].assign(column=sc["reading"].map(column))
     order = {cid: k for k, cid in enumerate(dict.fromkeys(scan_frame["id"]))}
     out = scan_frame[["id", "role", "reading", "pass"]].merge(sc, on="reading")
     out.insert(2, "claim_order", out["id"].map(order))
-    return out.sort_values(["claim_order", "rank"]).reset_index(drop=True)
+    out = out[["id", "role", "claim_order", "reading", "rank", "identified", "column", "pass"]]
+    return out.sort_values(["claim_order", "column"]).reset_index(drop=True)
 
 
 def check_against_table(
