@@ -26,11 +26,14 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
+import pandas as pd
 
 __all__ = ["SelectionNoise", "noise_table", "pass_matrix", "selection_noise"]
 
 
-def pass_matrix(scan_frame, role: str = "check", readings: Sequence[int] | None = None):
+def pass_matrix(
+    scan_frame: pd.DataFrame, role: str = "check", readings: Sequence[int] | None = None
+) -> tuple[list[str], np.ndarray, np.ndarray]:
     """The pass matrix of one role of claims.
 
     Parameters
@@ -64,7 +67,8 @@ class SelectionNoise:
     readings, claims, varying : int
         Readings, claims, and claims that pass in some readings but not all.
     mean, sd, low, high : float
-        Scores over the readings: mean, standard deviation, smallest, largest.
+        Scores over the readings: mean, standard deviation, smallest, largest (score units:
+        claims passed, or sentence votes with weights).
     counts : dict of float to int
         Readings per score.
     m_eff : float
@@ -72,15 +76,15 @@ class SelectionNoise:
     expected_max_gain : float
         Expected largest deviation from the mean score under chance (score units).
     best_gain : float
-        The largest score minus the mean.
+        The largest score minus the mean (score units).
     focus : int
         The reading (``reading`` position) the bootstrap follows; -1 if none.
     focus_score, focus_gain : float
-        Its score, and its score minus the mean.
+        Its score, and its score minus the mean (score units).
     focus_best_share : float
-        Share of bootstrap resamples in which it is the best (ties included).
+        The fraction of bootstrap resamples in which it is the best (ties included).
     focus_strict_share : float
-        Share in which it is the only best.
+        The fraction in which it is the only best.
     split_half_gain, split_half_sd : float
         Mean and sd over random halves of (score on the other half of the readings best on
         one half) minus (mean score on the other half), score units of a half.
@@ -138,7 +142,7 @@ def selection_noise(
     Parameters
     ----------
     P : ndarray
-        Pass matrix, claims x readings (1.0 / 0.0), :func:`pass_matrix`.
+        Pass matrix, claims x readings (1.0 / 0.0, dimensionless), :func:`pass_matrix`.
     reading_ids : sequence of int
         The ``reading`` position of each column.
     focus : int, optional
@@ -231,10 +235,10 @@ def selection_noise(
 
 
 def noise_table(
-    scan_frame,
-    scores_frame,
+    scan_frame: pd.DataFrame,
+    scores_frame: pd.DataFrame,
     default_reading: int | None,
-    weights=None,
+    weights: pd.Series | None = None,
     seed: int = 20,
 ) -> list[dict]:
     """Selection noise of the independent score over all readings and inside the identified

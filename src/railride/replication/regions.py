@@ -149,7 +149,7 @@ def y_intervals(ys: np.ndarray, ok: np.ndarray) -> list[tuple[float, float]]:
     ys : ndarray
         Increasing y values, m.
     ok : ndarray of bool
-        Whether the claim passes at each.
+        Whether the claim passes at each (dimensionless flags).
 
     Returns
     -------

@@ -42,7 +42,9 @@ class ScanSummary:
     joint : DataFrame, optional
         :func:`railride.replication.regions.joint_y_scan`.
     n_sentences : float
-        The number of sentences the sentence score shares out.
+        The number of sentences the sentence score shares out (count).
+    notes : list of str
+        Extra lines (unused by the renderers so far).
     """
 
     scan: pd.DataFrame
@@ -57,25 +59,60 @@ class ScanSummary:
     notes: list = field(default_factory=list)
 
     def n_role(self, role: str) -> int:
-        """Number of claims of a role."""
+        """Number of claims of a role.
+
+        Parameters
+        ----------
+        role : str
+            ``check``, ``identification``, ``consistency`` or ``variant``.
+
+        Returns
+        -------
+        int
+        """
         return int((self.claims["role"] == role).sum())
 
-    def default_row(self):
-        """The default's row of :attr:`scores` (None without a default)."""
+    def default_row(self) -> pd.Series | None:
+        """The default's row of :attr:`scores`.
+
+        Returns
+        -------
+        Series or None
+            None without a default.
+        """
         if self.default is None:
             return None
         k = all_readings().index(self.default)
         return self.scores[self.scores["reading"] == k].iloc[0]
 
     def at_default(self) -> pd.DataFrame:
-        """The default's scan rows, by claim id (empty without a default)."""
+        """The default's scan rows, by claim id.
+
+        Returns
+        -------
+        DataFrame
+            Indexed by claim id; empty without a default.
+        """
         if self.default is None:
             return self.scan.iloc[0:0].set_index("id")
         k = all_readings().index(self.default)
         return self.scan[self.scan["reading"] == k].set_index("id")
 
     def noise_row(self, which: str, score: str = "rows") -> dict | None:
-        """The :attr:`noise` row of a set (``all readings``, ``identified set``) and score."""
+        """The :attr:`noise` row of a set and score.
+
+        Parameters
+        ----------
+        which : str
+            ``all readings`` or ``identified set``.
+        score : str
+            ``rows`` or ``sentences``.
+
+        Returns
+        -------
+        dict or None
+            None if there is no such row.
+        """
         for r in self.noise:
             if r["set"] == which and r["score"] == score:
                 return r
