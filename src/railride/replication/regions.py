@@ -119,14 +119,17 @@ def joint_y_scan(
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
     for r in combos:
         levels = r.as_dict()
+        ctx = None  # one context per combination; set_side_wall_y resets its caches
         for y in y_values_m:
-            ctx = None
+            at_y = False
             for cid, fn, ref, op, tol in items:
                 key = (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
                 if key not in cache:
                     if ctx is None:
                         ctx = ReadingContext(bank, r)
+                    if not at_y:
                         ctx.set_side_wall_y(float(y))
+                        at_y = True
                     value = fn(ctx)
                     ok, err = judge(value, ref, op, tol)
                     cache[key] = (_fmt(value), ok, err)
