@@ -59,7 +59,7 @@ def grid(spec):
 
 
 y_values = grid(sm.params.y_scan)
-y_frame = S.y_scan(bank, default or PIPELINE_READING, claims, y_values)
+y_frame = S.y_scan(bank, default or PIPELINE_READING, claims, y_values, memo.deps)
 phases["fine y scan"] = time.process_time() - t1
 t1 = time.process_time()
 yj = sm.params.y_joint

@@ -430,7 +430,11 @@ def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def y_scan(
-    bank: Bank, reading: Reading, claims: pd.DataFrame, y_values_m: Sequence[float]
+    bank: Bank,
+    reading: Reading,
+    claims: pd.DataFrame,
+    y_values_m: Sequence[float],
+    deps: dict[str, tuple[str, ...]] | None = None,
 ) -> pd.DataFrame:
     """Every claim at one reading with the side-wall points at each of ``y_values_m``.
 
@@ -444,6 +448,10 @@ def y_scan(
         The claims table.
     y_values_m : sequence of float
         Side-wall |y| values, m (instead of the reading's y level).
+    deps : dict of str to tuple of str, optional
+        Per claim, the factors its value depends on (the level scan's memo): a claim that
+        does not depend on ``y_side_m`` (it reads no side-wall point) is computed once and its
+        row repeated at every y.
 
     Returns
     -------
@@ -452,12 +460,23 @@ def y_scan(
     """
     role = dict(zip(claims["id"], claims["role"]))
     items = _claim_list(claims)
+    free = {cid for cid, *_ in items if deps is not None and "y_side_m" not in deps.get(cid, ())}
+    once: dict[str, dict] = {}
+    if free:
+        ctx = ReadingContext(bank, reading)
+        for row in evaluate_reading(
+            bank, reading, [it for it in items if it[0] in free], None, ctx
+        ):
+            once[row["id"]] = row
+    moving = [it for it in items if it[0] not in free]
     recs = []
     for y in y_values_m:
         ctx = ReadingContext(bank, reading)
         ctx.set_side_wall_y(float(y))
-        for row in evaluate_reading(bank, reading, items, None, ctx):
-            recs.append({"y_m": float(y), "role": role[row["id"]], **row})
+        rows = {r["id"]: r for r in evaluate_reading(bank, reading, moving, None, ctx)}
+        for cid, *_ in items:
+            row = once[cid] if cid in free else rows[cid]
+            recs.append({"y_m": float(y), "role": role[cid], **row})
     return pd.DataFrame(recs)[["y_m", "id", "role", "value", "pass", "error"]]
 
 
