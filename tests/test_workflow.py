@@ -27,7 +27,9 @@ ride:
 """
 
 
-def _snakemake(tree: Path, *args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+# A hang guard, not a timing: the whole workflow runs in ~30 s of CPU, but on a shared
+# 2-core machine at load 8-9 its wall time passes 120 s.
+def _snakemake(tree: Path, *args: str, timeout: float = 600) -> subprocess.CompletedProcess:
     cmd = [
         sys.executable,
         "-m",
