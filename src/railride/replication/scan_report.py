@@ -198,7 +198,7 @@ def render_headline(s: ScanSummary) -> str:
             f"* Identification at the default: {'; '.join(vals)}.",
             (
                 f"* **Independent claims at the default: {int(row['independent'])} of {n_chk}** "
-                f"(per sentence: {row['sentence_score']:.1f} of {s.n_sentences:g} sentences); "
+                f"(per sentence: {_n(row['sentence_score'])} of {s.n_sentences:g} sentences); "
                 f"consistency checks {int(row['consistency'])} of {n_cons}, scored apart."
             ),
         ]
