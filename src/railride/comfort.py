@@ -280,37 +280,12 @@ def weighting(name: str, f_hz: ArrayLike, variant: str | None = None) -> np.ndar
 
 
 def _digital_sos(name, fs_hz, variant, default_variant="iso8041"):
-    """Second-order sections of the causal digital weighting (bilinear transform,
-    each stage's corner frequencies prewarped so they map exactly)."""
-    p = _params(name, variant, default_variant)
-    fs = check_number("fs_hz", fs_hz, 0.0, unit="Hz", open_lo=True)
-    nyq = fs / 2
-    if p.get("f2") and p["f2"] >= 0.95 * nyq:
-        # The band-limiting low-pass cannot be represented below Nyquist; it is left
-        # out (its effect is < 3 % below 0.4*f2 and the sampled signal has no content
-        # above Nyquist).  Documented in weight_signal.
-        p["f2"] = None
-    for key in ("f1", "f3", "f4", "f5", "f6"):
-        if p.get(key) and p[key] >= 0.95 * nyq:
-            raise ValueError(
-                f"fs_hz={fs_hz!r} too low for {_canon_name(name)}: corner "
-                f"{key}={p[key]} Hz must be < 0.95*fs_hz/2; use fs_hz > "
-                f"{2 * p[key] / 0.95:.4g} Hz"
-            )
-    # prewarp: w -> 2 fs tan(w / 2 fs) for every corner frequency
-    pw = dict(p)
-    for key in ("f1", "f2", "f3", "f4", "f5", "f6"):
-        if pw.get(key):
-            pw[key] = fs / np.pi * np.tan(np.pi * pw[key] / fs)
-    from scipy import signal
+    """Second-order sections of the causal digital weighting: the matched design of
+    :func:`railride.weighting_filters.design_sos` (poles mapped exactly, numerator fitted to
+    the analogue response up to fs/4)."""
+    from .weighting_filters import design_sos
 
-    sos = []
-    for b, a, _ in _stages(pw):
-        bz, az = signal.bilinear(b, a, fs)
-        bz = np.concatenate((bz, np.zeros(3 - bz.size)))
-        az = np.concatenate((az, np.zeros(3 - az.size)))
-        sos.append(np.concatenate((bz / az[0], az / az[0])))
-    return np.array(sos)
+    return design_sos(name, fs_hz, _canon_variant(variant, default_variant))
 
 
 def weight_signal(name: str, x: ArrayLike, fs_hz: float, variant: str | None = None) -> np.ndarray:
@@ -324,7 +299,8 @@ def weight_signal(name: str, x: ArrayLike, fs_hz: float, variant: str | None = N
         Signal (acceleration in m/s^2; roll velocity in rad/s for Wp), uniformly
         sampled, zero initial state assumed.
     fs_hz : float
-        Sampling frequency, Hz.  Corners f1, f3..f6 must lie below 0.95*fs_hz/2.
+        Sampling frequency, Hz.  Corners f1, f3..f6 must lie at or below fs_hz/4
+        (:func:`railride.weighting_filters.min_sample_rate`; Wb: 64 Hz).
     variant : {None, "iso8041", "en12299"}
         Wb constants (None: "iso8041").
 
@@ -335,10 +311,11 @@ def weight_signal(name: str, x: ArrayLike, fs_hz: float, variant: str | None = N
 
     Notes
     -----
-    Each analogue stage is mapped with the bilinear transform after prewarping its
-    corner frequencies, then run causally (``scipy.signal.sosfilt``); zero-phase
-    (forward-backward) filtering is never used, as it would apply |W|^2.  If the
-    100 Hz band-limiting low-pass is at or above 0.95*Nyquist it is omitted.
+    The filter is :func:`railride.weighting_filters.design_sos`: the analogue poles mapped
+    exactly, the numerator fitted to the analogue response, within 0.6 % in magnitude and
+    0.11 deg in phase up to fs/4 for fs >= 200 Hz (1.4 % for 64-100 Hz); run causally
+    (``scipy.signal.sosfilt``). Zero-phase (forward-backward) filtering is never used, as it
+    would apply |W|^2.
     """
     a = _check_signal(x, "x")
     sos = _digital_sos(name, fs_hz, variant)
