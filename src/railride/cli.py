@@ -930,6 +930,9 @@ def build_parser() -> argparse.ArgumentParser:
         "the folder itself)",
     )
     p.set_defaults(func=_cmd_data)
+    from .cli_measured import add_commands  # comfort --record, track --profile
+
+    add_commands(sub, _add_command, _out_arg, _number)
     return parser
 
 

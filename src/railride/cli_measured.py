@@ -1,0 +1,145 @@
+"""The commands on measured data, ``railride comfort --record`` and ``railride track
+--profile``: parser entries and thin handlers over :mod:`railride.records` and
+:mod:`railride.profile` (kept out of :mod:`railride.cli` so that each module stays small).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+__all__ = ["add_commands"]
+
+_EPILOG = {
+    "comfort": """examples:
+  railride comfort --record ride.csv.gz --out comfort.csv
+  railride comfort --record ride.csv --out comfort.csv --out-blocks blocks.csv --out-figure ride.png
+  railride comfort --record run.csv.gz --periodic --out comfort.csv   # a record of railride simulate
+
+The record: t_s (s, uniform) and any of accel_x_m_s2, accel_y_m_s2, accel_z_m_s2 (m/s^2;
+accel_m_s2, simulate's column, is read as z), optionally a point column. Output: point,
+quantity, value, unit (N_MV, a_XP95 ..., Cc_*_max, Wz_y, Wz_z, a_w, VDV_z, crest_factor_z).
+""",
+    "track": """examples:
+  railride track --profile rails.csv --out spectrum.csv --out-figure spectrum.png
+  railride sweep --vehicle data/vehicles/shinkansen100.csv --spectrum spectrum.csv --speeds-kmh 200,300
+
+The profile: x_m (m, uniform) and z_right_m, z_left_m (m). The spectrum CSV (Welch estimate,
+95 % band, FRA fit) is a --spectrum file of every command for the n it covers.
+""",
+}
+
+
+def _stem_path(path: str, suffix: str) -> Path:
+    p = Path(path)
+    return p.with_name(p.stem + suffix)
+
+
+def _cmd_comfort(args) -> int:
+    from . import records
+    from .cli import write_csv_atomic
+    from .io import save_figure
+
+    evaluations = records.evaluate_file(args.record, args.variant, args.periodic)
+    table = records.summary_table(evaluations)
+    if args.out:
+        write_csv_atomic(table, args.out)
+        print(f"wrote {len(table)} rows to {args.out}")
+    else:
+        table.to_csv(sys.stdout, index=False, float_format="%.8g")
+    if args.out_blocks:
+        write_csv_atomic(records.blocks_table(evaluations), args.out_blocks)
+    if args.out_figure:
+        for e in evaluations:
+            fig_path = Path(args.out_figure)
+            if len(evaluations) > 1:
+                fig_path = _stem_path(args.out_figure, f"_{e.point}{fig_path.suffix}")
+            save_figure(records.record_figure(e), [fig_path])
+            write_csv_atomic(e.cc, _stem_path(str(fig_path), "_cc.csv"))
+            write_csv_atomic(e.psd, _stem_path(str(fig_path), "_psd.csv"))
+    for e in evaluations:
+        v = e.values
+        main = "N_MV" if "N_MV" in v else next(k for k in ("N_MVZ", "N_MVY", "N_MVX") if k in v)
+        print(
+            f"# {e.point or 'record'}: {main} {v[main][0]:.4g}, "
+            + ", ".join(
+                f"{k} {v[k][0]:.4g}" for k in ("a_XP95", "a_YP95", "a_ZP95", "a_w") if k in v
+            )
+            + f" ({int(v['n_blocks'][0])} blocks of 5 s at {v['fs_hz'][0]:.6g} Hz)",
+            file=sys.stderr,
+        )
+    return 0
+
+
+def _cmd_track(args) -> int:
+    from . import profile
+    from .cli import write_csv_atomic
+    from .io import save_figure
+
+    prof = profile.read_profile(args.profile)
+    est = profile.estimate(prof, args.segment_m)
+    fit = profile.fit_fra(est)
+    table = profile.spectrum_table(est, fit)
+    write_csv_atomic(table, args.out)
+    print(f"wrote {len(table)} rows to {args.out}")
+    if args.out_fit:
+        import pandas as pd
+
+        rows = [(k, fit.params[k], fit.stderr[k]) for k in fit.params]
+        write_csv_atomic(pd.DataFrame(rows, columns=["parameter", "value", "stderr"]), args.out_fit)
+    if args.out_figure:
+        save_figure(profile.profile_figure(table, fit), [args.out_figure])
+        write_csv_atomic(table, _stem_path(args.out_figure, ".csv"))
+    p = fit.params
+    print(
+        f"# {prof.length_m / 1000:.6g} km at {prof.dx_m:g} m, {est.n_segments} segments of "
+        f"{est.segment_m:g} m (dof {est.dof:.0f}); FRA fit: Av {p['Av_m2_cyc_per_m']:.4g}, "
+        f"Ac {p['Ac_m2_cyc_per_m']:.4g} m^2 cycle/m; closest FRA class {fit.closest_class}",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def add_commands(sub, add_command, out_arg, number) -> None:
+    """Add ``comfort`` and ``track`` to the ``railride`` sub-parsers.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The sub-parsers.
+    add_command, out_arg, number : callable
+        :mod:`railride.cli`'s helpers (a command with examples, an output option, a bounded
+        number).
+    """
+    p = add_command(sub, "comfort", "EN 12299 / ISO 2631-1 evaluation of a measured ride record")
+    p.epilog = _EPILOG["comfort"]
+    p.add_argument("--record", required=True, help="record CSV (.csv.gz: gzip)")
+    p.add_argument(
+        "--variant",
+        default="en12299",
+        choices=("en12299", "iso8041"),
+        help="Wb constants of the EN 12299 indices",
+    )
+    p.add_argument(
+        "--periodic",
+        action="store_true",
+        help="the record is one period of a periodic signal (railride simulate's records)",
+    )
+    out_arg(p, help_text="CSV of the indices, point,quantity,value,unit (default: stdout)")
+    out_arg(p, "--out-blocks", "CSV of the 5 s block r.m.s. values per point")
+    out_arg(p, "--out-figure", "figure of Cc(t) and the PSD (.png/.pdf; data as _cc/_psd CSVs)")
+    p.set_defaults(func=_cmd_comfort)
+
+    p = add_command(sub, "track", "track spectrum estimated from a measured rail-level profile")
+    p.epilog = _EPILOG["track"]
+    p.add_argument("--profile", required=True, help="profile CSV: x_m, z_right_m, z_left_m (m)")
+    p.add_argument(
+        "--segment-m",
+        type=number("--segment-m", 0.0, 1e5, "m"),
+        default=1024.0,
+        help="Welch segment length, m",
+    )
+    p.add_argument("--out", required=True, help="spectrum CSV to write (a --spectrum file)")
+    out_arg(p, "--out-fit", "CSV of the fitted FRA parameters and their standard errors")
+    out_arg(p, "--out-figure", "figure of the estimate, band, fit and FRA classes (.png/.pdf)")
+    p.set_defaults(func=_cmd_track)
