@@ -5,7 +5,9 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 __all__ = ["add_commands"]
@@ -100,7 +102,12 @@ def _cmd_track(args) -> int:
     return 0
 
 
-def add_commands(sub, add_command, out_arg, number) -> None:
+def add_commands(
+    sub: argparse._SubParsersAction,
+    add_command: Callable[..., argparse.ArgumentParser],
+    out_arg: Callable[..., None],
+    number: Callable[..., Callable[[str], float]],
+) -> None:
     """Add ``comfort`` and ``track`` to the ``railride`` sub-parsers.
 
     Parameters

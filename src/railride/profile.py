@@ -47,12 +47,16 @@ import gzip
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from . import track as trk
 from ._checks import check_number, check_path
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "PROFILE_COLUMNS",
@@ -299,7 +303,7 @@ class SpectrumEstimate:
         which : {"vertical", "cross_level"}
             The component.
         level : float
-            Coverage, 0 < level < 1.
+            Coverage probability, 0 < level < 1.
 
         Returns
         -------
@@ -553,7 +557,7 @@ def spectrum_table(est: SpectrumEstimate, fit: FraFit | None = None) -> pd.DataF
     return table
 
 
-def profile_figure(table: pd.DataFrame, fit: FraFit | None = None):
+def profile_figure(table: pd.DataFrame, fit: FraFit | None = None) -> Figure:
     """The estimate, its 95 % band, the fit and the FRA classes, per component.
 
     Parameters

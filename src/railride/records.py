@@ -46,6 +46,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -53,6 +54,9 @@ import pandas as pd
 from . import comfort
 from ._checks import check_number, check_path
 from .weighting_filters import min_sample_rate
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "AXES",
@@ -544,7 +548,7 @@ CC_CLASSES = (
 )
 
 
-def record_figure(evaluation: Evaluation):
+def record_figure(evaluation: Evaluation) -> Figure:
     """Cc(t) with the comfort classes shaded (left) and the acceleration PSDs (right).
 
     Parameters
