@@ -430,6 +430,10 @@ def _cmd_simulate(args) -> int:
     from . import simulate, track
     from .response import output_psd, wheel_transfer
 
+    if args.profile:  # a run over a given profile (railride.cli_measured)
+        from .cli_measured import simulate_over_profile
+
+        return simulate_over_profile(args, _build, _parse_points)
     if (args.track_km is None) == (args.duration_s is None):
         raise ValueError("--track-km / --duration-s: give exactly one of them")
     model = _build(args)
@@ -449,7 +453,8 @@ def _cmd_simulate(args) -> int:
         band_hz=(args.f_min, args.f_max),
         fs_min_hz=args.fs_min,
         method=args.method,
-        start=args.start,
+        start=args.start or "periodic",
+        keep_profiles=bool(args.out_profile),
         progress=simulate.progress_printer("railride simulate", min_samples=1 << 18),
     )
     print(
@@ -458,6 +463,10 @@ def _cmd_simulate(args) -> int:
         f"{len(run.names)} point(s), {args.coherence} rails, seed {args.seed}",
         file=sys.stderr,
     )
+    if args.out_profile:
+        from .cli_measured import write_run_profile
+
+        write_run_profile(run, args.out_profile)
     if args.out:
         simulate.write_run(run, args.out)
         print(f"wrote {run.n_samples * len(run.names)} rows to {args.out}")
@@ -647,6 +656,7 @@ The files' provenance: data/README.md in the folder.
   railride simulate --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --track-km 20 --seed 1 --points "A;F" --out run.csv.gz
   railride simulate --vehicle data/vehicles/shinkansen100.csv --duration-s 600 --summary indices.csv --out run.csv.gz
   railride simulate --vehicle data/vehicles/shinkansen100.csv --quantity roll --points C --duration-s 120 --out roll.csv
+  railride simulate --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --profile rails.csv.gz --points C --summary indices.csv --out run.csv.gz
 
 The record is one period of a periodic rail profile (steady state from its first sample); the
 EN 12299 indices of the record and their frequency-domain estimates go to stderr.
@@ -830,12 +840,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--start",
-        default="periodic",
         choices=("periodic", "rest"),
-        help="periodic (steady state from the first sample) or rest (transient discarded)",
+        help="periodic (steady state from the first sample; the default) or rest (transient "
+        "discarded; the default with --profile)",
     )
     _out_arg(p, help_text="CSV file (.csv.gz: gzip) to write (default: standard output)")
     _out_arg(p, "--summary", "CSV of the EN 12299 indices, time vs frequency domain")
+    from .cli_measured import add_simulate_profile_args  # --profile, --out-profile
+
+    add_simulate_profile_args(p, _out_arg)
     p.set_defaults(func=_cmd_simulate)
 
     p = _add_command(sub, "map", "ride index over the whole floor and its worst point")

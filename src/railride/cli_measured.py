@@ -1,6 +1,7 @@
-"""The commands on measured data, ``railride comfort --record`` and ``railride track
---profile``: parser entries and thin handlers over :mod:`railride.records` and
-:mod:`railride.profile` (kept out of :mod:`railride.cli` so that each module stays small).
+"""The commands on measured data, ``railride comfort --record``, ``railride track --profile``
+and ``railride simulate --profile``: parser entries and thin handlers over
+:mod:`railride.records`, :mod:`railride.profile` and :mod:`railride.simulate_profile` (kept out
+of :mod:`railride.cli` so that each module stays small).
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["add_commands"]
+__all__ = ["add_commands", "add_simulate_profile_args", "simulate_over_profile"]
 
 _EPILOG = {
     "comfort": """examples:
@@ -150,3 +151,119 @@ def add_commands(
     out_arg(p, "--out-fit", "CSV of the fitted FRA parameters and their standard errors")
     out_arg(p, "--out-figure", "figure of the estimate, band, fit and FRA classes (.png/.pdf)")
     p.set_defaults(func=_cmd_track)
+
+
+def add_simulate_profile_args(p: argparse.ArgumentParser, out_arg: Callable[..., None]) -> None:
+    """Add ``--profile`` and ``--out-profile`` to ``railride simulate``.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The ``simulate`` parser.
+    out_arg : callable
+        :mod:`railride.cli`'s output-option helper.
+    """
+    p.add_argument(
+        "--profile",
+        help="run over this rail-level profile CSV (x_m, z_right_m, z_left_m in m) instead of "
+        "a synthesised track; --start rest by default; --spectrum, --coherence, --seed, "
+        "--method and the band are not used",
+    )
+    out_arg(
+        p,
+        "--out-profile",
+        "write the synthesised rails (pre-emphasised samples, x_m, z_right_m, z_left_m) as a "
+        "--profile file",
+    )
+
+
+def write_run_profile(run: object, path: str) -> None:
+    """The rails of a synthesised run as a ``--profile`` file (17 significant digits)."""
+    from .profile import write_profile
+    from .simulate_profile import profile_of_run
+
+    write_profile(profile_of_run(run), path, float_format="%.17g")
+    print(f"wrote the run's profile to {path}", file=sys.stderr)
+
+
+def simulate_over_profile(
+    args: argparse.Namespace,
+    build: Callable[[argparse.Namespace], object],
+    parse_points: Callable[..., dict],
+) -> int:
+    """``railride simulate --profile``: the run over the profile, its record and its indices.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``simulate`` options.
+    build, parse_points : callable
+        :mod:`railride.cli`'s model builder and point parser.
+
+    Returns
+    -------
+    int
+        Exit status 0.
+
+    Raises
+    ------
+    ValueError
+        For --track-km or --duration-s given with --profile (the record covers the profile).
+    """
+    from . import records, simulate
+    from .cli import write_csv_atomic
+    from .profile import read_profile
+    from .simulate_profile import run_profile
+    from .units import kmh_to_m_s
+
+    if args.track_km is not None or args.duration_s is not None:
+        raise ValueError(
+            "--profile with --track-km / --duration-s: the record covers the whole profile "
+            "(cut the profile file to run over a part of it)"
+        )
+    prof = read_profile(args.profile)
+    model = build(args)
+    points = parse_points(args.points, args.points_file, model.vehicle)
+    v = kmh_to_m_s(args.speed_kmh)
+    run = run_profile(
+        model,
+        prof,
+        v,
+        points,
+        quantity=args.quantity,
+        fs_min_hz=args.fs_min,
+        start=args.start or "rest",
+        progress=simulate.progress_printer("railride simulate", min_samples=1 << 18),
+    )
+    print(
+        f"# profile {args.profile}: {prof.length_m / 1000:.6g} km at {prof.dx_m:g} m, "
+        f"{args.speed_kmh:g} km/h, fs = {run.fs_hz:.6g} Hz, {run.n_samples} samples x "
+        f"{len(run.names)} point(s) ({run.record_s:.6g} s, start {run.start}, "
+        f"{run.discarded_s:.3g} s of start-up discarded)",
+        file=sys.stderr,
+    )
+    if args.out:
+        simulate.write_run(run, args.out)
+        print(f"wrote {run.n_samples * len(run.names)} rows to {args.out}")
+    else:
+        for chunk in simulate._csv_chunks(run, "%.10g"):
+            sys.stdout.write(chunk.decode())
+    if args.quantity != "vertical":
+        return 0
+    evaluations = [
+        records.evaluate(
+            records.Record(name, 0.0, run.fs_hz, {"z": run.values[:, k]}),
+            periodic=run.start == "periodic",
+        )
+        for k, name in enumerate(run.names)
+    ]
+    if args.summary:
+        write_csv_atomic(records.summary_table(evaluations), args.summary)
+    for e in evaluations:
+        v_ = e.values
+        print(
+            f"# {e.point}: N_MVZ {v_['N_MVZ'][0]:.4g}, a_ZP95 {v_['a_ZP95'][0]:.4g} m/s^2, "
+            f"Cc_z_max {v_['Cc_z_max'][0]:.4g} m/s^2, Wz_z {v_['Wz_z'][0]:.4g}",
+            file=sys.stderr,
+        )
+    return 0

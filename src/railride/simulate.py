@@ -78,7 +78,8 @@ The evaluation of a record (:func:`comfort_time`, :func:`comfort_psd`, :func:`co
 the random error of a record (:func:`ms_variance_gaussian`, :func:`ms_variance_random_phase`,
 :func:`welch_psd`) and the record writer (:func:`write_run`) live in
 :mod:`railride.simulate_comfort` and :mod:`railride.simulate_files`; their names are
-importable from here.
+importable from here. A run over a given (measured) profile instead of a synthesised one is
+:func:`railride.simulate_profile.run_profile`.
 
 Measured (``docs/time_domain.md``, ``tests/test_simulate.py``, ``benchmarks/bench_simulate.py``):
 
