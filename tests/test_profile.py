@@ -84,6 +84,29 @@ def test_spectrum_file_used_by_sweep_matches_fra6(fra6, tmp_path):
     assert b["index"].iloc[0] == pytest.approx(a["index"].iloc[0], rel=0.03)
 
 
+def test_band_limited_profile_is_fitted_below_its_band_edge():
+    """Oracle: the class-6 parameters, for a 50 km profile at 0.25 m synthesised only up to
+    n = 1 cycle/m (Nyquist 2 cycle/m: the bins above hold round-off, as in a profile that
+    railride simulate wrote). The default band stops below the band edge (16 bins below the first empty
+    one, profile.EDGE_BINS), and every parameter
+    lies within 4.3 standard errors (false-failure probability 1e-4, as above); a band given
+    across the edge is refused naming the first empty bin."""
+    spec = trk.fra_class(6)
+    rails = [
+        trk.synthesise_profile(spec, 50_000.0, 0.25, 4, side, n_band_cyc_per_m=(1e-3, 1.0))
+        for side in ("right", "left")
+    ]
+    prof = pr.Profile(rails[0][0], rails[0][1], rails[1][1], 0.25)
+    est = pr.estimate(prof)
+    fit = pr.fit_fra(est)
+    assert 1.0 - 16 / est.segment_m <= fit.band_cyc_per_m[1] <= 1.0  # EDGE_BINS below the edge
+    true = dict(spec.params)
+    for key, value in fit.params.items():
+        assert abs(value - true[key]) < 4.3 * fit.stderr[key], key
+    with pytest.raises(ValueError, match=r"no content at n = 1.00\d+ cycle/m .*band-limited"):
+        pr.fit_fra(est, (0.01, 1.5))
+
+
 def test_cli_track_writes_spectrum_fit_and_figure(tmp_path, capsys):
     """The command reads a profile, writes the spectrum (a --spectrum file), the fit and the
     figure with its data; the spectrum is the library's."""

@@ -39,6 +39,15 @@ convention (full rail height difference, 4 x the amplitude of Zc's PSD), so a cl
 gives the class-k values of :func:`railride.track.fra_class`. The class "closest" to the
 estimate is the FRA class whose spectrum has the smallest mean squared log residual over the
 fitted bins (both components).
+
+A band-limited profile (one that ``railride simulate --out-profile`` wrote: no content above
+``f_max / v``) has bins that hold only round-off; a bin counts as **empty** when either
+component's estimate is below ``EMPTY_FRACTION`` = 1e-6 of FRA class 6 (the smoothest class)
+there, far below the noise floor of any recording car (the band edge of such a profile is a
+drop by ~1e10). The default band ends ``EDGE_BINS`` = 16 bins below the first empty bin above
+``8 / segment_m`` (and starts 16 above the last one below it): the window's leakage fills up to
+~10 bins beyond a band edge, and the bins just inside it lose power to the empty side. A band
+given explicitly that holds an empty bin is refused, naming it.
 """
 
 from __future__ import annotations
@@ -80,6 +89,11 @@ STEP_RTOL = 1e-6
 MIN_SAMPLES = 64
 #: Largest spacing accepted, m (a recording car samples every 0.25-1 m).
 MAX_DX_M = 5.0
+#: A bin whose estimate is below this fraction of FRA class 6 holds no content (fit_fra).
+EMPTY_FRACTION = 1e-6
+#: Bins left out next to an empty region: the Hann window's leakage across a band edge (power
+#: falling as k^-6 with the distance k in bins) stays above EMPTY_FRACTION for up to ~10 bins.
+EDGE_BINS = 16
 
 
 @dataclass(frozen=True, eq=False)
@@ -457,16 +471,41 @@ def fit_fra(est: SpectrumEstimate, n_band_cyc_per_m: tuple[float, float] | None 
     Raises
     ------
     ValueError
-        For a band with fewer than 12 bins.
+        For a band with fewer than 12 bins, a band given that holds an empty bin (module
+        docstring), or a fit that does not converge to finite parameters.
     """
     from scipy.optimize import least_squares
     from scipy.special import digamma, polygamma
 
     nyq = 0.5 / est.dx_m
-    lo, hi = (8.0 / est.segment_m, 0.8 * nyq) if n_band_cyc_per_m is None else n_band_cyc_per_m
+    six = trk.fra_class(6)
+    floor = EMPTY_FRACTION * np.minimum(
+        six.vertical(est.n_cyc_per_m), six.cross_level(est.n_cyc_per_m)
+    )
+    empty = ~((est.vertical >= floor) & (est.cross_level >= floor))
+    if n_band_cyc_per_m is None:
+        lo, hi = 8.0 / est.segment_m, 0.8 * nyq
+        inside = (est.n_cyc_per_m >= lo) & (est.n_cyc_per_m <= hi)
+        start_bin = int(np.argmax(inside))
+        above = np.flatnonzero(empty & (np.arange(empty.size) >= start_bin))
+        if above.size:  # content up to EDGE_BINS below the first empty bin
+            hi = min(hi, float(est.n_cyc_per_m[max(above[0] - EDGE_BINS, 0)]))
+        below = np.flatnonzero(empty & (est.n_cyc_per_m <= hi))
+        if below.size:  # and from EDGE_BINS above the last empty bin under it
+            lo = max(lo, float(est.n_cyc_per_m[min(below[-1] + EDGE_BINS, empty.size - 1)]))
+    else:
+        lo, hi = n_band_cyc_per_m
     lo = check_number("n_band_cyc_per_m[0]", lo, 0.0, unit="cycle/m", open_lo=True)
     hi = check_number("n_band_cyc_per_m[1]", hi, lo, unit="cycle/m", open_lo=True)
-    use = np.flatnonzero((est.n_cyc_per_m >= lo) & (est.n_cyc_per_m <= hi))[::2]
+    band = (est.n_cyc_per_m >= lo) & (est.n_cyc_per_m <= hi)
+    if np.any(band & empty):
+        i = int(np.argmax(band & empty))
+        raise ValueError(
+            f"n_band_cyc_per_m = ({lo:g}, {hi:g}): the estimate holds no content at "
+            f"n = {est.n_cyc_per_m[i]:.6g} cycle/m (below {EMPTY_FRACTION:g} x FRA class 6: a "
+            "band-limited profile, e.g. one railride simulate wrote); fit a band below it"
+        )
+    use = np.flatnonzero(band)[::2]
     if use.size < 12:
         raise ValueError(
             f"n_band_cyc_per_m = ({lo:g}, {hi:g}): {use.size} bins to fit, at least 12 needed "
@@ -477,7 +516,6 @@ def fit_fra(est: SpectrumEstimate, n_band_cyc_per_m: tuple[float, float] | None 
     bias = float(digamma(half) - math.log(half))
     sd = float(math.sqrt(polygamma(1, half)))
     params, stderr = {}, {}
-    six = trk.fra_class(6)
     start = {
         "vertical": np.log(
             [dict(six.params)["Av_m2_cyc_per_m"], *trk.FRA_BREAKS_CYC_PER_M["profile"]]
@@ -497,8 +535,17 @@ def fit_fra(est: SpectrumEstimate, n_band_cyc_per_m: tuple[float, float] | None 
 
         sol = least_squares(resid, start[kind], method="lm")
         jac = sol.jac
-        cov = np.linalg.inv(jac.T @ jac)
+        try:
+            cov = np.linalg.inv(jac.T @ jac)
+        except np.linalg.LinAlgError:
+            cov = np.full((3, 3), np.nan)
         se_log = np.sqrt(np.diag(cov))
+        if not (np.all(np.isfinite(sol.x)) and np.all(np.isfinite(se_log))):
+            raise ValueError(
+                f"{kind} spectrum over n = {lo:g}-{hi:g} cycle/m: the FRA form could not be "
+                "fitted (no finite parameters or standard errors); give n_band_cyc_per_m "
+                "where the estimate follows a track spectrum"
+            )
         a, p1, p2 = np.exp(sol.x)
         scale = 1.0 if kind == "vertical" else 4.0
         amp = f"A{tag}_m2_cyc_per_m"
