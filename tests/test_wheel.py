@@ -132,3 +132,26 @@ def test_wheel_cli_modes_psd_sweep_outside_the_checkout(installed):
     )
     sweep = pd.read_csv(installed["work"] / "sweep.csv")
     assert sorted(sweep["v_kmh"]) == [270, 300] and (sweep["index"] > 0).all()
+
+
+def test_wheel_cli_measured_data_commands_outside_the_checkout(installed):
+    """simulate --out-profile, track --profile, simulate --profile and comfort --record from the
+    installed copy. Oracle: the checkout's library on the files the installed copy wrote (the
+    same code: equal to the printing precision of the CSV, 10 digits)."""
+    from railride import profile, records
+
+    vehicle = _railride(installed, "data", "vehicles/shinkansen100.csv").strip()
+    common = ["--vehicle", vehicle, "--speed-kmh", "300", "--points", "C"]
+    _railride(installed, "simulate", *common, "--duration-s", "60", "--out-profile", "rails.csv")
+    _railride(installed, "track", "--profile", "rails.csv", "--out", "spectrum.csv")
+    _railride(installed, "simulate", *common, "--profile", "rails.csv", "--out", "ride.csv.gz")
+    _railride(installed, "comfort", "--record", "ride.csv.gz", "--out", "comfort.csv")
+    work = installed["work"]
+    spectrum = pd.read_csv(work / "spectrum.csv")
+    est = profile.estimate(profile.read_profile(work / "rails.csv"))
+    assert len(spectrum) == est.n_cyc_per_m.size
+    assert spectrum["vertical_m2_per_cyc_per_m"].to_numpy() == pytest.approx(est.vertical, rel=1e-9)
+    table = pd.read_csv(work / "comfort.csv").set_index("quantity")["value"]
+    (ev,) = records.evaluate_file(work / "ride.csv.gz")
+    assert table["N_MVZ"] == pytest.approx(ev.values["N_MVZ"][0], rel=1e-9)
+    assert table["n_blocks"] == ev.values["n_blocks"][0] > 0
