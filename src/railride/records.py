@@ -538,7 +538,7 @@ def evaluate_file(
 
 # ------------------------------------------------------------------------------- figure
 #: EN 12299 N_MV class limits divided by 6: the weighted r.m.s. one axis alone would need to
-#: reach each class (the standard's own Cc classes were not available; docs/errata.md).
+#: reach each class (the standard's own Cc classes were not available; docs/measured.md).
 CC_CLASSES = (
     (0.0, 1.5 / 6, "very comfortable"),
     (1.5 / 6, 2.5 / 6, "comfortable"),
