@@ -20,16 +20,18 @@ compresses the frequency axis: with prewarped corners it gave -9.9 % (Wb) and -1
   both poles at z = 0 (a delay of two samples, which the phase fit absorbs).
 
 Measured error against the analogue response (``tests/test_weighting_filters.py`` computes it
-on 3000 points from 0.05 Hz to fs/4; Wb, Wd, Wk, Wc, Wp):
+on 3000 logarithmically spaced points from 0.05 Hz to fs/4 and 500 from fs/4 to 0.45 fs; the
+largest over Wb (both variants), Wd, Wk, Wc, Wp at the rates min, 100, 200, 256, 400, 1000,
+5000 and 20000 Hz):
 
 ==========  ======================  ==================  ======================
 fs (Hz)     max |magnitude error|   max |phase error|   max |magnitude error|
             to fs/4                 to fs/4             fs/4 .. 0.45 fs
 ==========  ======================  ==================  ======================
-min - 100   1.4 %                   0.49 deg            75 %
-200         0.58 %                  0.11 deg            43 %
-256         0.36 %                  0.07 deg            18 %
-400-20000   0.14 %                  0.061 deg           45 %
+min - 100   1.42 %                  0.480 deg           74.1 %
+200         0.577 %                 0.109 deg           43.5 %
+256         0.359 %                 0.0700 deg          17.7 %
+400-20000   0.133 %                 0.0606 deg          45.1 %
 ==========  ======================  ==================  ======================
 
 (at fs = 200 Hz: Wb +0.04 % at 10 Hz, -0.05 % at 20 Hz, -0.18 % at 40 Hz; Wd +0.05 %,
