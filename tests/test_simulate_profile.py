@@ -169,6 +169,9 @@ def test_bad_profile_runs_are_refused_with_their_sizes(flexible, points, tmp_pat
     common = ["simulate", "--vehicle", str(VEHICLE_CSV), "--speed-kmh", "300", "--points", "C"]
     assert main([*common, "--profile", str(path), "--duration-s", "10"]) == 2
     assert "--profile with --track-km / --duration-s" in capsys.readouterr().err
+    assert main([*common, "--profile", str(path), "--out-profile", str(tmp_path / "o.csv")]) == 2
+    assert "--profile with --out-profile" in capsys.readouterr().err
+    assert not (tmp_path / "o.csv").exists()
     lines = path.read_text().splitlines()
     lines[7] = lines[7].split(",")[0] + ",x,0"
     path.write_text("\n".join(lines) + "\n")

@@ -208,7 +208,8 @@ def simulate_over_profile(
     Raises
     ------
     ValueError
-        For --track-km or --duration-s given with --profile (the record covers the profile).
+        For --track-km, --duration-s or --out-profile given with --profile (the record covers
+        the profile, which is the input).
     """
     from . import records, simulate
     from .cli import write_csv_atomic
@@ -220,6 +221,11 @@ def simulate_over_profile(
         raise ValueError(
             "--profile with --track-km / --duration-s: the record covers the whole profile "
             "(cut the profile file to run over a part of it)"
+        )
+    if args.out_profile:
+        raise ValueError(
+            f"--profile with --out-profile {args.out_profile!r}: the profile is the input "
+            f"({args.profile!r}); --out-profile writes the rails of a synthesised run"
         )
     prof = read_profile(args.profile)
     model = build(args)
