@@ -72,6 +72,18 @@ def test_run_over_the_synthesised_profile_reproduces_run_track(flexible, points)
     assert np.max(np.abs(again.values - run.values)) <= ROUNDOFF * scale
 
 
+def test_roll_over_the_synthesised_profile_reproduces_run_track(flexible, points):
+    """Oracle: run_track's roll record (seed 4, 250 km/h, 30 s, cross-sections at C and F)."""
+    pts = _pick(points, ("C", "F"))
+    v = 250 / 3.6
+    kw = dict(record_s=30.0, seed=4, quantity="roll", keep_profiles=True)
+    run = simulate.run_track(flexible, SPECTRUM, v, pts, **kw)
+    again = run_profile(flexible, profile_of_run(run), v, pts, quantity="roll", start="periodic")
+    assert again.quantity == "roll" and again.frame().columns[-1] == "roll_accel_rad_s2"
+    scale = np.max(np.abs(run.values))
+    assert np.max(np.abs(again.values - run.values)) <= ROUNDOFF * scale
+
+
 def test_from_rest_agrees_with_the_periodic_run_after_the_transient(flexible, points):
     """Oracle: the periodic steady state. The rest run's sample k is the periodic run's
     sample k + n_discard; after transient_s (40.2 s) the slowest mode's initial condition has
