@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import __version__, io
+from . import __version__, cli_measured, io
 from ._checks import MAX_SPEED_KMH, MAX_SPEEDS, ParameterError, check_choice, range_text
 
 if TYPE_CHECKING:  # pandas costs ~0.7 s to import: only the commands that compute need it
@@ -430,10 +430,8 @@ def _cmd_simulate(args) -> int:
     from . import simulate, track
     from .response import output_psd, wheel_transfer
 
-    if args.profile:  # a run over a given profile (railride.cli_measured)
-        from .cli_measured import simulate_over_profile
-
-        return simulate_over_profile(args, _build, _parse_points)
+    if args.profile:  # a run over a given profile
+        return cli_measured.simulate_over_profile(args, _build, _parse_points)
     if (args.track_km is None) == (args.duration_s is None):
         raise ValueError("--track-km / --duration-s: give exactly one of them")
     model = _build(args)
@@ -464,9 +462,7 @@ def _cmd_simulate(args) -> int:
         file=sys.stderr,
     )
     if args.out_profile:
-        from .cli_measured import write_run_profile
-
-        write_run_profile(run, args.out_profile)
+        cli_measured.write_run_profile(run, args.out_profile)
     if args.out:
         simulate.write_run(run, args.out)
         print(f"wrote {run.n_samples * len(run.names)} rows to {args.out}")
@@ -846,9 +842,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _out_arg(p, help_text="CSV file (.csv.gz: gzip) to write (default: standard output)")
     _out_arg(p, "--summary", "CSV of the EN 12299 indices, time vs frequency domain")
-    from .cli_measured import add_simulate_profile_args  # --profile, --out-profile
-
-    add_simulate_profile_args(p, _out_arg)
+    cli_measured.add_simulate_profile_args(p, _out_arg)  # --profile, --out-profile
     p.set_defaults(func=_cmd_simulate)
 
     p = _add_command(sub, "map", "ride index over the whole floor and its worst point")
@@ -943,9 +937,7 @@ def build_parser() -> argparse.ArgumentParser:
         "the folder itself)",
     )
     p.set_defaults(func=_cmd_data)
-    from .cli_measured import add_commands  # comfort --record, track --profile
-
-    add_commands(sub, _add_command, _out_arg, _number)
+    cli_measured.add_commands(sub, _add_command, _out_arg, _number)  # comfort, track
     return parser
 
 
