@@ -308,6 +308,10 @@ def _mode_name(model: Model, shape: np.ndarray) -> str:
             key = f"car-body {_ordinal(int(dof[3:]))} bending"
         elif dof.startswith("q_t"):
             key = f"car-body {_ordinal(int(dof[3:]))} torsion"
+        elif dof.startswith("qm_"):
+            key = f"car-body mode {dof[3:]}"
+        elif dof.startswith("ze_"):
+            key = f"equipment {dof[3:]}"
         elif dof.startswith(("zb", "thb", "phib")):
             key = "bogie " + {"z": "bounce", "t": "pitch", "p": "roll"}[dof[0]]
         else:

@@ -19,6 +19,13 @@ makes K and C symmetric by construction. The car body displacement field is
     w(x, y) = zc - (x - Lc) thc + sum_n X_n(x) q_bn + y (phic + sum_m T_m(x) q_tm)
 
 with X_n the free-free bending shapes (Eq. 2) and T_m = cos(m pi x / L) (Eq. 5).
+
+A vehicle with a tabulated mode set (:mod:`railride.modeset`: FE or measured shapes at nodes)
+has, in place of the bending and torsion DOFs, one DOF ``qm_<name>`` per mode of the set, and
+``w(x, y) = zc - (x - Lc) thc + y phic + sum_k Phi_k(x, y) q_k`` with ``Phi_k`` interpolated
+over the node cloud at the spring seats and floor points (a point outside it is refused).
+Equipment under the floor (:mod:`railride.equipment`) adds one DOF ``ze_<name>`` per body,
+after the wheelsets, joined to ``w`` at its mount by a spring and a damper.
 """
 
 from __future__ import annotations
@@ -47,6 +54,8 @@ class Model:
     vehicle : Vehicle
     n_bending, n_torsion : int
         Number of flexible car-body modes of each kind included (0, 0 is the rigid body).
+    n_tabulated : int
+        Number of modes of the vehicle's tabulated mode set included (0 or all of them).
     dof_names : tuple of str
     input_names : tuple of str
     M, C, K : ndarray, shape (n, n)
@@ -64,6 +73,7 @@ class Model:
     C: np.ndarray
     K: np.ndarray
     D: np.ndarray
+    n_tabulated: int = 0
 
     @property
     def n_dof(self) -> int:
@@ -72,8 +82,8 @@ class Model:
 
     @property
     def is_rigid(self) -> bool:
-        """Whether the car body has no flexible modes (``n_bending == n_torsion == 0``)."""
-        return self.n_bending == 0 and self.n_torsion == 0
+        """Whether the car body has no flexible modes (analytic or tabulated)."""
+        return self.n_bending == 0 and self.n_torsion == 0 and self.n_tabulated == 0
 
     def index(self, name: str) -> int:
         """Position of a DOF by name.
@@ -110,6 +120,8 @@ class Model:
         parts : iterable of str
             Which contributions to include, a subset of :data:`BODY_PARTS`; e.g. leaving out
             ``"roll"`` gives the rigid response without the roll motion (paper Fig. 14).
+            A tabulated mode set's modes count as flexible: they are included when
+            ``"bending"`` or ``"torsion"`` is.
 
         Returns
         -------
@@ -139,6 +151,8 @@ class Model:
         if "torsion" in parts:
             for m in range(1, self.n_torsion + 1):
                 c[2 + self.n_bending + m] = y_m * float(torsion_shape(m, x_m, v.L))
+        if self.n_tabulated and parts & {"bending", "torsion"}:
+            c[3 : 3 + self.n_tabulated] = v.mode_set.shape_at(x_m, y_m, "floor point")
         return c
 
     def roll_vector(self, x_m: float, parts: Iterable[str] = ("roll", "torsion")) -> np.ndarray:
@@ -164,6 +178,8 @@ class Model:
         if "torsion" in parts:
             for m in range(1, self.n_torsion + 1):
                 c[2 + self.n_bending + m] = float(torsion_shape(m, x_m, self.vehicle.L))
+        if self.n_tabulated and "torsion" in parts:  # the interpolant's lateral slope at y = 0
+            c[3 : 3 + self.n_tabulated] = self.vehicle.mode_set.slope_y_at(x_m, 0.0)
         return c
 
     def dof_vector(self, name: str) -> np.ndarray:
@@ -211,6 +227,20 @@ def _count(vehicle: Vehicle, kind: str, requested: int | None) -> int:
     return int(requested)
 
 
+def _tabulated(vehicle: Vehicle, n_bending, n_torsion) -> int:
+    if vehicle.mode_set is None:
+        return 0
+    if n_bending is None and n_torsion is None:
+        return vehicle.mode_set.n_modes
+    if n_bending == 0 and n_torsion == 0 and not isinstance(n_bending, bool):
+        return 0
+    raise ValueError(
+        f"n_bending = {n_bending!r}, n_torsion = {n_torsion!r}: the car body's modes are the "
+        f"tabulated set of {vehicle.mode_set.source}, not bending and torsion modes: use all "
+        "of them (None, None) or none (0, 0, the rigid body)"
+    )
+
+
 def build_model(
     vehicle: Vehicle, n_bending: int | None = None, n_torsion: int | None = None
 ) -> Model:
@@ -221,7 +251,8 @@ def build_model(
     vehicle : Vehicle
     n_bending, n_torsion : int, optional
         Number of bending and torsion modes to include (default: all the vehicle lists).
-        ``n_bending=0, n_torsion=0`` is the rigid car body.
+        ``n_bending=0, n_torsion=0`` is the rigid car body. With a tabulated mode set
+        (``vehicle.mode_set``) both are None (all its modes) or both 0.
 
     Returns
     -------
@@ -232,7 +263,8 @@ def build_model(
     TypeError
         ``vehicle`` not a :class:`~railride.parameters.Vehicle`, a count not an integer.
     ValueError
-        A count outside 0 .. the number of modes of that kind the vehicle lists.
+        A count outside 0 .. the number of modes of that kind the vehicle lists; a spring
+        seat outside a tabulated mode set's node cloud.
     """
     v = check_instance(
         "vehicle",
@@ -240,15 +272,19 @@ def build_model(
         Vehicle,
         "a railride.parameters.Vehicle (railride.parameters.load_vehicle)",
     )
-    nb = _count(v, "bending", n_bending)
-    nt = _count(v, "torsion", n_torsion)
+    ntab = _tabulated(v, n_bending, n_torsion)
+    nb = _count(v, "bending", None if ntab else n_bending)
+    nt = _count(v, "torsion", None if ntab else n_torsion)
     bend = v.modes_of("bending")[:nb]
     tors = v.modes_of("torsion")[:nt]
+    tab = v.mode_set
+    tab_names = [f"qm_{name}" for name in tab.names[:ntab]] if ntab else []
 
-    names = ["zc", "thc", "phic"] + [m.name for m in bend] + [m.name for m in tors]
+    names = ["zc", "thc", "phic"] + [m.name for m in bend] + [m.name for m in tors] + tab_names
     names += ["zbf", "thbf", "phibf", "zbr", "thbr", "phibr"]
     for w in range(1, 5):
         names += [f"zw{w}", f"phiw{w}"]
+    names += [e.dof for e in v.equipment]
     inputs = tuple(f"w{w}_{side}" for w in range(1, 5) for side in ("right", "left"))
     n = len(names)
     idx = {name: i for i, name in enumerate(names)}
@@ -270,6 +306,8 @@ def build_model(
         diag.update({f"zb{b}": v.mb, f"thb{b}": v.Jby, f"phib{b}": v.Jbx})
     for w in range(1, 5):
         diag.update({f"zw{w}": v.mw, f"phiw{w}": v.Jwx})
+    for e in v.equipment:
+        diag[e.dof] = e.mass_kg
     for name, value in diag.items():
         M[idx[name], idx[name]] = value
     for m in bend + tors:
@@ -277,6 +315,12 @@ def build_model(
         omega = 2.0 * np.pi * m.f_hz
         K[i, i] += M[i, i] * omega**2
         C[i, i] += 2.0 * m.zeta * omega * M[i, i]
+    for k, name in enumerate(tab_names):  # a tabulated mode: its modal mass, w^2 and zeta
+        i = idx[name]
+        omega = 2.0 * np.pi * float(tab.f_hz[k])
+        M[i, i] = float(tab.modal_mass[k])
+        K[i, i] += M[i, i] * omega**2
+        C[i, i] += 2.0 * float(tab.zeta[k]) * omega * M[i, i]
 
     def element(k: float, c: float, a: np.ndarray, input_index: int | None = None) -> None:
         K[:, :] += k * np.outer(a, a)
@@ -284,7 +328,7 @@ def build_model(
         if input_index is not None:
             D[:, input_index] += k * a
 
-    def body_point(x: float, y: float) -> np.ndarray:
+    def body_point(x: float, y: float, what: str = "") -> np.ndarray:
         a = np.zeros(n)
         a[0] = 1.0
         a[1] = -(x - v.Lc)
@@ -293,6 +337,8 @@ def build_model(
             a[idx[m.name]] = float(bending_shape(m.order, x, v.L))
         for m in tors:
             a[idx[m.name]] = y * float(torsion_shape(m.order, x, v.L))
+        if ntab:
+            a[3 + nb + nt : 3 + nb + nt + ntab] = tab.shape_at(x, y, what)
         return a
 
     def rigid_point(prefix: str, dx: float, y: float, pitch: bool = True) -> np.ndarray:
@@ -308,8 +354,9 @@ def build_model(
     sides = (("right", 1.0), ("left", -1.0))
     wheel = 0
     for b, x_b in zip(("f", "r"), v.bogie_x):
-        for _, s in sides:  # secondary suspension (Eq. 9)
-            element(v.ks, v.cs, body_point(x_b, s * v.bs) - rigid_point(f"b{b}", 0.0, s * v.bs))
+        for side, s in sides:  # secondary suspension (Eq. 9)
+            seat = body_point(x_b, s * v.bs, f"{v.source}: secondary spring seat {b}/{side}")
+            element(v.ks, v.cs, seat - rigid_point(f"b{b}", 0.0, s * v.bs))
         for dx in (v.Lw, -v.Lw):  # leading then trailing wheelset of this bogie
             wheel += 1
             for _, s in sides:  # primary suspension (Eq. 15)
@@ -321,9 +368,14 @@ def build_model(
                 a = rigid_point(f"w{wheel}", 0.0, s * v.bw, pitch=False)
                 element(v.khz, 0.0, a, inputs.index(f"w{wheel}_{side}"))
 
+    for e in v.equipment:  # a body on its mounts: z_e - w(x, y)
+        a = -body_point(e.x_m, e.y_m, f"{e.source}: equipment {e.name!r}")
+        a[idx[e.dof]] = 1.0
+        element(e.k_n_m, e.c_ns_m, a)
+
     for arr in (M, C, K, D):
         arr.setflags(write=False)
-    return Model(v, nb, nt, tuple(names), inputs, M, C, K, D)
+    return Model(v, nb, nt, tuple(names), inputs, M, C, K, D, ntab)
 
 
 #: Car-body model variants: (n_bending, n_torsion, parts of the floor-point motion).

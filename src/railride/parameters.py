@@ -357,6 +357,11 @@ class Vehicle:
         Torsion modal inertia / Jcx, dimensionless.
     modes : tuple of FlexibleMode
         The flexible car-body modes available (any order; at most one per kind and order).
+    mode_set : railride.modeset.ModeSet, optional
+        A tabulated mode set (FE or measured shapes at nodes) in place of ``modes`` (which
+        must then be empty): the car body's flexible modes are the set's.
+    equipment : tuple of railride.equipment.Equipment
+        Bodies hung under the floor on mounts (each on the floor, names unique).
     source : str
         Where the values come from (a file path, ``"<code>"``), named in every error message.
     plausibility : bool
@@ -391,6 +396,8 @@ class Vehicle:
     modes: tuple[FlexibleMode, ...] = field(default=())
     source: str = "<code>"
     plausibility: bool = True
+    mode_set: object = None
+    equipment: tuple = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.source, str):
@@ -414,6 +421,36 @@ class Vehicle:
         )
         _check_mode_set(modes, self.source)
         object.__setattr__(self, "modes", modes)
+        self._check_body_extras()
+
+    def _check_body_extras(self) -> None:
+        """A tabulated mode set (instead of analytic modes) and the under-floor equipment."""
+        from .equipment import Equipment
+        from .modeset import ModeSet
+
+        if self.mode_set is not None:
+            if not isinstance(self.mode_set, ModeSet):
+                raise _fail(self.source, "mode_set", self.mode_set, "a railride.modeset.ModeSet")
+            if self.modes:
+                raise _fail(
+                    self.source,
+                    "modes",
+                    f"{len(self.modes)} analytic modes",
+                    "none with a tabulated mode set (its modes are the car body's)",
+                )
+        if isinstance(self.equipment, (str, bytes)) or not isinstance(
+            self.equipment, (tuple, list)
+        ):
+            raise _fail(self.source, "equipment", self.equipment, "a tuple of Equipment")
+        seen = set()
+        for e in self.equipment:
+            if not isinstance(e, Equipment):
+                raise _fail(self.source, "equipment", e, "a railride.equipment.Equipment")
+            if e.name in seen:
+                raise _fail(self.source, f"equipment {e.name!r}", "duplicate", "unique names")
+            seen.add(e.name)
+            self.check_floor(e.x_m, e.y_m, f"{e.source}: equipment {e.name!r}")
+        object.__setattr__(self, "equipment", tuple(self.equipment))
 
     def _check_geometry(self) -> None:
         """Hard geometric limits: what lies on or under the car body must be inside it."""
@@ -793,6 +830,7 @@ def load_vehicle(
     *,
     rigid: bool = False,
     plausibility: bool = True,
+    equipment: str | Path | None = None,
 ) -> Vehicle:
     """Read and validate a vehicle parameter table.
 
@@ -802,14 +840,18 @@ def load_vehicle(
         CSV with columns ``symbol, value, unit`` (``description``, ``source`` optional), one
         row per symbol of :data:`PARAMETER_SPEC`; ``unit`` must be the SI unit listed there.
     modes : str or Path, optional
-        Flexible-mode table (:func:`load_modes`). Default: ``<stem>_modes.csv`` beside
-        ``path`` (:func:`default_modes_path`), which must then exist: a missing modes file is
-        an error, never silently a rigid car body.
+        Flexible-mode table (:func:`load_modes`), or a tabulated mode set (UFF ``.unv``/
+        ``.uff``, or the mode-set CSV: :func:`railride.modeset.load_mode_set`), told apart by
+        extension and content. Default: ``<stem>_modes.csv`` beside ``path``
+        (:func:`default_modes_path`), which must then exist: a missing modes file is an
+        error, never silently a rigid car body.
     rigid : bool
         True: a vehicle without flexible modes (a rigid car body), no modes file read.
     plausibility : bool
         False: skip the plausibility ranges (:data:`PARAMETER_SPEC`, :data:`MODE_SPEC`) for
         an unusual study; the hard limits are always checked.
+    equipment : str or Path, optional
+        Under-floor equipment CSV (:func:`railride.equipment.load_equipment`).
 
     Returns
     -------
@@ -864,8 +906,22 @@ def load_vehicle(
                 "file); give the modes file (modes=PATH, CLI --modes PATH), or ask for a rigid "
                 "car body (rigid=True, CLI --rigid)"
             )
+        from .modeset import is_mode_set_file, load_mode_set
+
+        if is_mode_set_file(modes_path):
+            vehicle = Vehicle(**values, source=str(path), plausibility=plausibility)
+            return _with_equipment(replace(vehicle, mode_set=load_mode_set(modes_path)), equipment)
         mode_list = load_modes(modes_path, plausibility)
-    return Vehicle(**values, modes=mode_list, source=str(path), plausibility=plausibility)
+    vehicle = Vehicle(**values, modes=mode_list, source=str(path), plausibility=plausibility)
+    return _with_equipment(vehicle, equipment)
+
+
+def _with_equipment(vehicle: Vehicle, equipment: str | Path | None) -> Vehicle:
+    if equipment is None:
+        return vehicle
+    from .equipment import load_equipment
+
+    return replace(vehicle, equipment=load_equipment(equipment, vehicle))
 
 
 def load_points(path: str | Path, vehicle: Vehicle | None = None) -> dict[str, FloorPoint]:
