@@ -133,8 +133,14 @@ def _model_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--modes",
-        help="flexible-mode CSV (default: <vehicle stem>_modes.csv beside the vehicle file, "
-        "which must exist unless --rigid)",
+        help="flexible-mode CSV (kind,order,f_hz,zeta), or a tabulated mode set: FE or measured "
+        "shapes as UFF (.unv/.uff) or the mode-set CSV (docs/modesets.md); default: <vehicle "
+        "stem>_modes.csv beside the vehicle file, which must exist unless --rigid",
+    )
+    parser.add_argument(
+        "--equipment",
+        help="under-floor equipment CSV (name,x_m,y_m,mass_kg,k_n_m,c_ns_m): bodies hung on "
+        "mounts under the car body",
     )
     parser.add_argument(
         "--rigid",
@@ -183,8 +189,14 @@ def _build(args):
     # --rigid asks for the rigid body explicitly: no modes file needed then (one found is read)
     no_modes = args.modes is None and not default_modes_path(args.vehicle).exists()
     vehicle = load_vehicle(
-        args.vehicle, args.modes, rigid=args.rigid and no_modes, plausibility=plausibility
+        args.vehicle,
+        args.modes,
+        rigid=args.rigid and no_modes,
+        plausibility=plausibility,
+        equipment=args.equipment,
     )
+    if vehicle.mode_set is not None:  # say what was read, and which rigid-body modes dropped
+        print(f"railride: {vehicle.mode_set.message()}", file=sys.stderr)
     if args.set:
         overrides = {}
         for item in args.set:
@@ -233,6 +245,8 @@ def _cmd_modes(args) -> int:
     kind = (
         "rigid"
         if model.is_rigid
+        else f"flexible ({model.n_tabulated} tabulated modes)"
+        if model.n_tabulated
         else f"flexible ({model.n_bending} bending, {model.n_torsion} torsion)"
     )
     print(f"{model.vehicle.source}: {model.n_dof} modes, {kind} car body")

@@ -178,8 +178,8 @@ class Model:
         if "torsion" in parts:
             for m in range(1, self.n_torsion + 1):
                 c[2 + self.n_bending + m] = float(torsion_shape(m, x_m, self.vehicle.L))
-        if self.n_tabulated and "torsion" in parts:  # the interpolant's lateral slope at y = 0
-            c[3 : 3 + self.n_tabulated] = self.vehicle.mode_set.slope_y_at(x_m, 0.0)
+        if self.n_tabulated and "torsion" in parts:  # the set's roll chord at x
+            c[3 : 3 + self.n_tabulated] = self.vehicle.mode_set.roll_at(x_m)
         return c
 
     def dof_vector(self, name: str) -> np.ndarray:

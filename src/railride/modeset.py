@@ -248,26 +248,34 @@ class ModeSet:
         nodes, bary = self._simplex(x_m, y_m, what)
         return self.shapes[:, nodes] @ bary
 
-    def slope_y_at(self, x_m: float, y_m: float, what: str = "cross-section") -> np.ndarray:
-        """Every mode's lateral slope dw/dy at (x, y) (the interpolant's, piecewise constant).
+    def roll_at(self, x_m: float, what: str = "cross-section") -> np.ndarray:
+        """Every mode's roll (lateral slope) of the cross-section at x.
+
+        The chord ``(w(x, d) - w(x, -d)) / (2 d)``, d half the node cloud's smaller lateral
+        reach: exact for shapes linear in y (a rigid cross-section, as torsion), the mean
+        slope between +-d otherwise.
 
         Parameters
         ----------
-        x_m, y_m : float
-            Position in the body frame, m.
+        x_m : float
+            Position along the body, m.
         what : str
-            What the point is, for the message.
+            What the section is, for the message.
 
         Returns
         -------
         ndarray (n_modes,)
-            Slopes, the shapes' unit per m (rad per unit modal coordinate for shapes in m).
+            Roll per unit modal coordinate (rad for shapes in m).
         """
-        nodes, _ = self._simplex(x_m, y_m, what)
-        s = int(self._tri.find_simplex(np.array([float(x_m), float(y_m)]), tol=1e-9))
-        t = self._tri.transform[s]
-        grad = np.vstack([t[:2], -t[:2].sum(axis=0)])  # d(bary)/d(x, y), (3, 2)
-        return self.shapes[:, nodes] @ grad[:, 1]
+        lo, hi = self.node_xy_m[:, 1].min(), self.node_xy_m[:, 1].max()
+        d = 0.5 * min(-lo, hi)
+        if not d > 0:
+            raise ParameterError(
+                f"{what}: the node cloud of {self.source} ({self.extent}) does not straddle "
+                "y = 0, so the roll of a cross-section is not defined"
+            )
+        up = self.shape_at(x_m, d, what)
+        return (up - self.shape_at(x_m, -d, what)) / (2.0 * d)
 
     def cell_radius(self, x_m: float, y_m: float) -> float:
         """Radius R (m) of the smallest circle enclosing the triangle that holds (x, y).
