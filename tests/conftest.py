@@ -64,3 +64,26 @@ def wb_by_hand(f_hz, variant: str = "en12299"):
     for b, a in stages:
         num, den = np.polymul(num, b), np.polymul(den, a)
     return signal.freqs(num, den, worN=2 * np.pi * np.asarray(f_hz, dtype=float))[1]
+
+
+def imported_vehicle(vehicle, n_elements: int = 56, n_bending: int = 4, n_torsion: int = 2):
+    """The paper's car with an FE beam's mode set (railride.febeam, rigid-body modes dropped)
+    and two bodies under the floor: a 3 t transformer at the centre on mounts of 8.5 Hz,
+    zeta 0.1, and a 0.8 t tank off-centre on 12 Hz, zeta 0.05."""
+    from dataclasses import replace
+
+    from railride.equipment import Equipment, mount_for
+    from railride.febeam import fe_mode_set
+
+    table, _ = fe_mode_set(vehicle, n_elements, n_bending, n_torsion)
+    bodies = (
+        Equipment("transformer", 12.25, 0.0, 3000.0, *mount_for(3000.0, 8.5, 0.1)),
+        Equipment("tank", 6.0, -0.8, 800.0, *mount_for(800.0, 12.0, 0.05)),
+    )
+    return replace(vehicle, modes=(), mode_set=table.to_mode_set("FE beam"), equipment=bodies)
+
+
+@pytest.fixture(scope="session")
+def imported(vehicle):
+    """:func:`imported_vehicle`'s model (6 FE modes, 2 equipment bodies: 25 DOFs)."""
+    return build_model(imported_vehicle(vehicle))

@@ -80,7 +80,7 @@ def test_fe_beam_shapes_converge_to_eq2(vehicle):
     L = vehicle.L
     for n, tol in ((14, 2e-3), (56, 2e-5)):
         x = np.linspace(0, L, n + 1)
-        f, phi = free_free_modes(*beam_matrices(x, 1e9, vehicle.mc / L))
+        _, phi = free_free_modes(*beam_matrices(x, 1e9, vehicle.mc / L))
         for order in (1, 2):
             w = phi[0::2, order + 1]  # after bounce and pitch
             w = w * np.sqrt(vehicle.mc) * np.sign(w[0])  # mass mc, X(0) > 0: Eq. 2's scaling
@@ -90,7 +90,7 @@ def test_fe_beam_shapes_converge_to_eq2(vehicle):
 
 def test_torsion_bar_matches_the_closed_form():
     x = np.linspace(0, 10.0, 201)
-    f, phi = free_free_modes(*torsion_matrices(x, 4.0, 1.0))
+    f, _ = free_free_modes(*torsion_matrices(x, 4.0, 1.0))
     # cos(m pi x / L), f = m / (2 L) sqrt(GJ / rho J): h^2 convergence, 1.6e-5 rel at 200
     np.testing.assert_allclose(f[1:3], np.arange(1, 3) / 20.0 * 2.0, rtol=1e-4)
     assert abs(f[0]) < 1e-6
