@@ -546,3 +546,61 @@ def test_cli_simulate_by_duration_alone(tmp_path):
     frame = pd.read_csv(out)
     assert len(frame) == 2500
     assert frame.t_s.max() == pytest.approx(25.0 - 1 / 100, rel=1e-12)
+
+
+# ------------------------------------------------------- an imported mode set with equipment
+def test_imported_modes_and_equipment_welch_in_the_chi_square_band(imported, points):
+    # Oracle and level as test_welch_psd_lies_in_the_chi_square_band, for the FE beam's mode set
+    # with two bodies under the floor (conftest.imported_vehicle): the time-domain simulator
+    # and the frequency-domain chain agree for any model the assembly builds.
+    run = simulate.run_track(
+        imported,
+        SPECTRUM,
+        300 / 3.6,
+        points,
+        record_s=WELCH_SEGMENT_S * WELCH_SEGMENTS,
+        seed=11,
+        coherence="partial",
+        method="gaussian",
+        band_hz=(0.2, 100.0),
+    )
+    f, p, k = simulate.welch_psd(run, WELCH_SEGMENT_S)
+    band = (f >= 0.5) & (f <= 30.0)
+    rows = {n: imported.body_vector(q.x_m, q.y_m) for n, q in points.items()}
+    g = output_psd(wheel_transfer(imported, f[band], rows), SPECTRUM, 300 / 3.6, "partial")
+    lo, hi = stats.chi2.ppf([(1 - WELCH_LEVEL) / 2, (1 + WELCH_LEVEL) / 2], 2 * k) / (2 * k)
+    ratio = p[band] / g
+    inside = np.mean((ratio >= lo) & (ratio <= hi), axis=0)
+    assert np.all(inside >= 0.90), dict(zip(points, inside.round(3)))
+
+
+def test_imported_modes_and_equipment_rms_matches_the_frequency_domain(imported, points):
+    # Oracle and tolerance as test_weighted_rms_matches_the_frequency_domain (3 SE + the digital
+    # Wb's bias + 1e-4), at 300 km/h, partial coherence, for the imported model.
+    v = 300 / 3.6
+    grid = ride_grid(imported, v_min_m_s=v)
+    fd = ride_sweep(imported, grid, points, SPECTRUM, [v], ["partial"], "wb_rms")
+    index = fd.set_index("point")["index"].reindex(list(points)).to_numpy()
+    f = np.linspace(0.4, 100.0, 99601)
+    rows = {k: imported.body_vector(p.x_m, p.y_m) for k, p in points.items()}
+    wt = wheel_transfer(imported, f, rows)
+    fs = simulate.sample_rate(imported, v, 400.0)[0]
+    _, hd = signal.sosfreqz(comfort._digital_sos(WB[0], fs, WB[1]), worN=f, fs=fs)
+    digital = (np.abs(hd) / np.abs(comfort.weighting(WB[0], f, WB[1])))[:, None] ** 2
+    ga, gb = _weighted_parts(wt, f, v, "partial")
+    ms = np.trapezoid(ga + gb, f, axis=0)
+    var_t1 = simulate.ms_variance_random_phase(f, ga, gb, 1.0)
+    record = max(60.0, math.ceil(float(np.max(var_t1 / ms**2) * 150.0**2) / 60.0) * 60.0)
+    se = 0.5 * np.sqrt(var_t1 / record) / ms
+    bias = np.sqrt(np.trapezoid(digital * (ga + gb), f, axis=0) / ms) - 1
+    run = simulate.run_track(
+        imported, SPECTRUM, v, points, record_s=record, seed=7, coherence="partial"
+    )
+    td = np.array(
+        [
+            np.sqrt(np.mean(simulate.weighted_steady(run.values[:, j], run.fs_hz) ** 2))
+            for j in range(len(points))
+        ]
+    )
+    tol = 3 * se + np.abs(bias) + 1e-4
+    assert np.all(np.abs(td / index - 1) <= tol)

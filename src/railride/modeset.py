@@ -144,7 +144,7 @@ class ModeSet:
             )
         for k, name in enumerate(names):
             what = f"{src}: mode {name!r}"
-            f, z, m = (arrays[a][k] for a in ("f_hz", "zeta", "modal_mass"))
+            f, z, m = (float(arrays[a][k]) for a in ("f_hz", "zeta", "modal_mass"))
             if not (math.isfinite(f) and f > 0):
                 raise ParameterError(f"{what}: f_hz = {f!r}: expected a finite frequency > 0 Hz")
             if not (math.isfinite(z) and 0 <= z < 1):
