@@ -557,6 +557,8 @@ def _cmd_chart(args) -> int:
             "positive values (Hz for bending1.f_hz, - for bending1.zeta)"
         ) from None
     model = _build(args)
+    if args.tune:
+        return _tune_chart(args, model, values)
     if model.is_rigid or model.n_bending < 1:
         raise ValueError("chart: the car body needs its first bending mode (drop --rigid)")
     points = _parse_points(args.points, args.points_file, model.vehicle)
@@ -590,6 +592,40 @@ def _cmd_chart(args) -> int:
                 f"({r['f_insitu_min_hz']:.3f} Hz in situ) [{r['status']}]",
                 file=sys.stderr,
             )
+    return 0
+
+
+def _tune_chart(args, model, f_mount_hz) -> int:
+    """``chart --tune NAME``: the absorber design chart of one equipment body."""
+    from . import track
+    from .absorber import ride_tuning_chart
+    from .studies import parse_speeds_kmh
+
+    zetas = parse_speeds_kmh(args.zetas if ":" in args.zetas else args.zetas.split(","), "--zetas")
+    points = _parse_points(args.points, args.points_file, model.vehicle)
+    chart = ride_tuning_chart(
+        model.vehicle,
+        args.tune,
+        points,
+        track.by_name(args.spectrum),
+        args.speeds_kmh / 3.6,
+        f_mount_hz,
+        zetas,
+        args.coherence,
+        args.definition,
+    )
+    if args.out:
+        write_csv_atomic(chart, args.out)
+        print(f"wrote {len(chart)} rows to {args.out}")
+    else:
+        chart.to_csv(sys.stdout, index=False, float_format="%.8g")
+    best = chart[chart["optimum"]].iloc[0]
+    print(
+        f"# {args.tune}: best mounts {best['f_mount_hz']:g} Hz, zeta {best['zeta_mount']:g} "
+        f"(k = {best['k_n_m']:.4g} N/m, c = {best['c_ns_m']:.4g} N s/m): worst index "
+        f"{best['value']:.4g}",
+        file=sys.stderr,
+    )
     return 0
 
 
@@ -912,6 +948,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=1.1,
         help="flexible/rigid ratio bound",
     )
+    p.add_argument(
+        "--tune",
+        metavar="NAME",
+        help="absorber design chart of this --equipment body instead: --values are its mount "
+        "frequencies (Hz), --zetas its mount damping ratios; the worst index over points and "
+        "speeds per cell, the optimum marked",
+    )
+    p.add_argument("--zetas", default="0.02:0.3:0.02", help="mount damping ratios for --tune")
     _out_arg(p, help_text="CSV file of the chart (default: standard output)")
     _out_arg(p, "--minimum-out", "CSV file of the minimum frequency per speed")
     p.set_defaults(func=_cmd_chart)

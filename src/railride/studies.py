@@ -5,7 +5,9 @@ A study is a tracked YAML sheet (``config/studies/<name>.yaml``)::
     description: secondary damping variants
     defaults:                      # every key optional; each scenario may change any of them
       vehicle: data/vehicles/shinkansen100.csv
-      modes: data/vehicles/shinkansen100_modes.csv     # default <vehicle>_modes.csv
+      modes: data/vehicles/shinkansen100_modes.csv     # default <vehicle>_modes.csv; or a
+                                                       # mode set (UFF .unv, mode-set CSV)
+      equipment: data/vehicles/fe_car_equipment.csv    # optional: bodies under the floor
       points: data/vehicles/shinkansen100_points.csv   # default <vehicle>_points.csv
       point_names: [A, B, C, D, E, F]                  # default every point of the file
       spectrum: fra6               # railride.track.SPECTRUM_NAMES or a CSV path
@@ -80,6 +82,7 @@ class StudyError(ValueError):
 DEFAULTS: dict[str, object] = {
     "vehicle": "data/vehicles/shinkansen100.csv",
     "modes": None,
+    "equipment": None,
     "points": None,
     "point_names": None,
     "spectrum": "fra6",
@@ -191,6 +194,8 @@ class Scenario:
         Floor-point coordinate changes ``<point>.x_m`` / ``<point>.y_m``, m.
     grid : tuple of (str, float)
         :func:`railride.grid.peak_grid` options of the study.
+    equipment : str
+        Under-floor equipment CSV, or ``""`` for none.
     """
 
     study: str
@@ -207,11 +212,14 @@ class Scenario:
     overrides: tuple[tuple[str, float], ...] = ()
     moves: tuple[tuple[str, float], ...] = ()
     grid: tuple[tuple[str, float], ...] = ()
+    equipment: str = ""
 
     @property
     def files(self) -> list[str]:
         """The tracked input files this scenario reads (a change reruns it)."""
         out = [self.vehicle, self.modes, self.points]
+        if self.equipment:
+            out.append(self.equipment)
         if self.spectrum.lower().endswith(".csv"):
             out.append(self.spectrum)
         return out
@@ -241,7 +249,11 @@ class Scenario:
         root = Path(root)
         where = f"study {self.study!r}, scenario {self.name!r}"
         try:
-            vehicle = load_vehicle(root / self.vehicle, root / self.modes)
+            vehicle = load_vehicle(
+                root / self.vehicle,
+                root / self.modes,
+                equipment=root / self.equipment if self.equipment else None,
+            )
             vehicle = with_overrides(vehicle, dict(self.overrides))
             model, parts = build_variant(vehicle, self.body)
             _check_modes_used(model, self.overrides)
@@ -434,6 +446,7 @@ def parse_study(data: Mapping, name: str, source: str = "<dict>") -> Study:
                 overrides=_number_map(r["set"] or {}, here, "set"),
                 moves=_number_map(r["move"] or {}, here, "move"),
                 grid=tuple(sorted(grid.items())),
+                equipment=str(r["equipment"] or ""),
             )
         )
     description = str(data.get("description", ""))

@@ -1,0 +1,118 @@
+"""Every path takes a tabulated mode set and equipment: psd, sweep, simulate, map, chart,
+studies (the CLI's --modes/--equipment and the library's loaders).
+
+Oracle: ride.ride_sweep on the model built from the same files through the library
+(load_vehicle(..., modes=, equipment=) -> build_model), an independent route to the same
+numbers; the CLI must give them to its print precision.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import DATA
+from railride import cli, track
+from railride.model import build_model
+from railride.parameters import load_points, load_vehicle
+from railride.ride import ride_grid, ride_sweep
+from railride.studies import evaluate_scenario, load_study
+
+CAR = DATA / "vehicles" / "fe_car.csv"
+UNV = DATA / "vehicles" / "fe_car_modes.unv"
+EQUIP = DATA / "vehicles" / "fe_car_equipment.csv"
+POINTS = DATA / "vehicles" / "fe_car_points.csv"
+
+
+@pytest.fixture(scope="module")
+def example():
+    v = load_vehicle(CAR, UNV, equipment=EQUIP)
+    return build_model(v), load_points(POINTS, v)
+
+
+def test_example_car_loads_from_csv_and_uff_alike():
+    a = load_vehicle(CAR)  # the default fe_car_modes.csv: a mode-set CSV, told by content
+    b = load_vehicle(CAR, UNV)
+    assert a.mode_set.n_modes == b.mode_set.n_modes == 6
+    assert len(a.mode_set.dropped) == 3
+    np.testing.assert_allclose(b.mode_set.f_hz, a.mode_set.f_hz, rtol=5e-6)  # E13.5 in UFF
+
+
+@pytest.mark.parametrize("modes", [UNV, DATA / "vehicles" / "fe_car_modes.csv"])
+def test_cli_sweep_matches_the_library(tmp_path, example, modes):
+    model, points = example
+    out = tmp_path / "sweep.csv"
+    args = ["sweep", "--vehicle", str(CAR), "--modes", str(modes), "--equipment", str(EQUIP)]
+    args += ["--points", "A;E", "--speeds-kmh", "250,300", "--coherence", "partial"]
+    assert cli.main([*args, "--out", str(out)]) == 0
+    got = pd.read_csv(out).set_index(["point", "v_kmh"])["index"]
+    speeds = np.array([250.0, 300.0]) / 3.6
+    grid = ride_grid(model, v_min_m_s=speeds.min())
+    pts = {k: points[k] for k in ("A", "E")}
+    ref = ride_sweep(model, grid, pts, track.by_name("fra6"), speeds, "partial")
+    ref = ref.set_index(["point", "v_kmh"])["index"]
+    # UFF's 6 digits: 5e-5 of the index (test_modeset); the CSV to print precision
+    np.testing.assert_allclose(got.loc[ref.index].to_numpy(), ref.to_numpy(), rtol=5e-5)
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["psd", "--points", "A", "--speed-kmh", "300"],
+        ["psd", "--points", "C", "--speed-kmh", "300", "--quantity", "roll"],
+        ["map", "--speeds-kmh", "300", "--dx-m", "6.125", "--dy-m", "0.845"],
+        ["simulate", "--speed-kmh", "300", "--duration-s", "25", "--seed", "1", "--points", "A"],
+        [
+            "chart",
+            "--tune",
+            "transformer",
+            "--values",
+            "7,8",
+            "--zetas",
+            "0.1,0.2",
+            "--points",
+            "A",
+            "--speeds-kmh",
+            "300",
+        ],
+        ["modes"],
+    ],
+    ids=["psd", "psd-roll", "map", "simulate", "chart-tune", "modes"],
+)
+def test_every_cli_path_takes_modes_and_equipment(tmp_path, command, capsys):
+    args = [command[0], "--vehicle", str(CAR), "--modes", str(UNV), "--equipment", str(EQUIP)]
+    args += command[1:]
+    if command[0] in ("psd", "map", "chart", "simulate"):
+        args += ["--out", str(tmp_path / ("out.csv.gz" if command[0] == "simulate" else "o.csv"))]
+    assert cli.main(args) == 0
+    err = capsys.readouterr().err
+    assert "6 flexible modes at 145 nodes; dropped 3 rigid-body mode(s)" in err
+
+
+def test_a_study_takes_a_mode_set_and_equipment(tmp_path, example):
+    model, points = example
+    sheet = tmp_path / "anybody.yaml"
+    root = Path(DATA).parent
+    sheet.write_text(
+        "defaults:\n"
+        f"  vehicle: {CAR.relative_to(root)}\n"
+        f"  modes: {UNV.relative_to(root)}\n"
+        f"  equipment: {EQUIP.relative_to(root)}\n"
+        "  point_names: [A]\n  speeds_kmh: [300]\n"
+        "scenarios:\n  - {scenario: nominal}\n"
+    )
+    study = load_study(sheet, root)
+    (scenario,) = study.scenarios
+    assert str(EQUIP.relative_to(root)) in scenario.files
+    got = evaluate_scenario(scenario, root)
+    speeds = np.array([300.0]) / 3.6
+    ref = ride_sweep(
+        model,
+        ride_grid(model, v_min_m_s=speeds.min()),
+        {"A": points["A"]},
+        track.by_name("fra6"),
+        speeds,
+        "partial",
+    )
+    np.testing.assert_allclose(got["index"].to_numpy(), ref["index"].to_numpy(), rtol=1e-6)
