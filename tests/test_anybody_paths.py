@@ -15,7 +15,7 @@ import pytest
 from conftest import DATA
 from railride import cli, track
 from railride.model import build_model
-from railride.parameters import load_points, load_vehicle
+from railride.parameters import load_points, load_vehicle, with_overrides
 from railride.ride import ride_grid, ride_sweep
 from railride.studies import evaluate_scenario, load_study
 
@@ -116,3 +116,35 @@ def test_a_study_takes_a_mode_set_and_equipment(tmp_path, example):
         "partial",
     )
     np.testing.assert_allclose(got["index"].to_numpy(), ref["index"].to_numpy(), rtol=1e-6)
+
+
+def test_the_explorer_takes_a_mode_set_and_equipment(example):
+    """The explorer's engine on its cached grids against ride_sweep on the design's own grid
+    (the explorer's oracle, tests/test_explore.py: 1e-9; here speeds 25-110 m/s)."""
+    from railride.explore.engine import SPEEDS_M_S, Explorer
+
+    model, points = example
+    result = Explorer(model.vehicle, points).evaluate({"ks": 1.1e6}, points["A"])
+    changed = build_model(with_overrides(model.vehicle, {"ks": 1.1e6}))
+    assert changed.n_tabulated == 6 and "ze_transformer" in changed.dof_names
+    grid = ride_grid(changed, v_min_m_s=float(SPEEDS_M_S.min()))
+    ref = ride_sweep(changed, grid, {"A": points["A"]}, track.by_name("fra6"), SPEEDS_M_S)
+    got = result.index("flexible", "partial")
+    np.testing.assert_allclose(got, ref["index"].to_numpy(), rtol=1e-9)
+
+
+def test_sensitivity_evaluator_takes_a_mode_set_and_equipment(example):
+    """The sensitivity shards' evaluator (studies.Evaluator): its worst-point index of a
+    design equals ride_sweep's on the same model and grid rules (print precision, 1e-9)."""
+    from railride.studies import Evaluator
+
+    model, points = example
+    speeds = np.array([250.0, 300.0]) / 3.6
+    pts = {k: points[k] for k in ("A", "E")}
+    ev = Evaluator(model.vehicle, pts, track.by_name("fra6"), speeds)
+    got = ev.indices({"cs": 3.0e4})
+    changed = build_model(with_overrides(model.vehicle, {"cs": 3.0e4}))
+    grid = ride_grid(changed, v_min_m_s=speeds.min())
+    ref = ride_sweep(changed, grid, pts, track.by_name("fra6"), speeds, "partial")
+    want = ref.pivot(index="v_m_s", columns="point", values="index")[list(pts)].to_numpy()
+    np.testing.assert_allclose(got[0], want, rtol=1e-9)

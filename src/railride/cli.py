@@ -643,7 +643,7 @@ def _cmd_explore(args) -> int:
 
     if args.vehicle is None:
         args.vehicle = str(data_path(DEFAULT_VEHICLE))
-    vehicle = load_vehicle(args.vehicle, args.modes)
+    vehicle = load_vehicle(args.vehicle, args.modes, equipment=args.equipment)
     points_csv = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
     points = load_points(points_csv, vehicle) if points_csv.is_file() else {}
 
@@ -966,7 +966,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="vehicle parameter CSV; its _modes and _points files beside it (default: the "
         "shipped series-100 car, railride data vehicles/shinkansen100.csv)",
     )
-    p.add_argument("--modes", help="flexible-mode CSV (default: <vehicle>_modes.csv)")
+    p.add_argument(
+        "--modes", help="flexible-mode CSV or a mode set, UFF or CSV (default: <vehicle>_modes.csv)"
+    )
+    p.add_argument("--equipment", help="under-floor equipment CSV (bodies on mounts)")
     p.add_argument("--port", type=_count("--port"), default=5006, help="TCP port")
     p.add_argument(
         "--host", default="127.0.0.1", help="address to listen on (this machine only by default)"

@@ -634,10 +634,12 @@ class Evaluator:
     _rows: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def _output_rows(self, model: Model, parts) -> dict[str, np.ndarray]:
-        """Floor rows of the points; they depend only on L, Lc and the mode counts, so designs
-        that change masses, springs or mode frequencies reuse them (the beam shapes cost)."""
+        """Floor rows of the points; they depend only on L, Lc, the mode counts and a tabulated
+        mode set (which overrides leave alone), so designs that change masses, springs or mode
+        frequencies reuse them (the beam shapes cost)."""
         v = model.vehicle
-        key = (v.L, v.Lc, model.n_bending, model.n_torsion, tuple(parts))
+        key = (v.L, v.Lc, model.n_bending, model.n_torsion, model.n_tabulated, model.n_dof)
+        key += (id(v.mode_set), tuple(parts))  # a tabulated set's rows: its own shapes
         if key not in self._rows:
             self._rows[key] = {
                 k: model.body_vector(p.x_m, p.y_m, parts=parts) for k, p in self.points.items()
