@@ -244,7 +244,8 @@ def test_walk_finds_the_public_api():
     for expected in (
         "railride.replication.claims.load_claims",
         "railride.parameters.load_vehicle",
-        "railride.response.wheel_transfer",
+        "railride.response.output_psd",
+        "railride.transfer.wheel_transfer",
         "railride.track.TrackSpectrum",
         "railride.grid.FrequencyGrid",
     ):

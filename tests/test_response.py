@@ -107,7 +107,7 @@ def test_all_coherences_at_once_equal_one_at_a_time(flexible, outputs):
 def test_incommensurate_wheelset_spacing_uses_direct_phases(vehicle):
     # Distances 2.5, 15.00623, 17.50623, 20.00623 m share no base up to 1/8: the phases are then exact
     # exponentials per distance; the result still equals the quadrature of output_psd.
-    from railride.response import _integer_multiples
+    from railride.delays import _integer_multiples
 
     odd = vehicle.with_(Lf=vehicle.Lf + 0.00623)
     m = build_model(odd, 0, 0)
@@ -200,7 +200,7 @@ def test_grid_breakpoints_make_band_integrals_converge(flexible):
 
 def test_phase_powers_equal_direct_exponentials():
     # Oracle: exp(j w dx / v) evaluated directly; successive powers lose <= |k| eps (k <= 8 here).
-    from railride.response import _integer_multiples, _phases
+    from railride.delays import _integer_multiples, _phases
 
     w = 2 * np.pi * np.linspace(0.1, 100.0, 301)
     v = np.array([20.0, 83.0, 110.0])
@@ -278,7 +278,7 @@ def test_power_chain_phases_for_distances_2_5_7():
     # Oracle: exp(j w dx / v) evaluated directly. Distances 2, 5 and 7 m are the powers 2, 5, 7
     # of a 1 m base: the chain squares and multiplies its way to 7 without computing 6 for any
     # other distance (a chain that skips a step fails here, not for the series-100's 1, 6, 7, 8).
-    from railride.response import _integer_multiples, _phases, _power_chain
+    from railride.delays import _integer_multiples, _phases, _power_chain
 
     dist = np.array([2.0, 7.0, 5.0])
     plan = _integer_multiples(dist)
