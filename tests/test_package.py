@@ -87,7 +87,7 @@ def test_data_files_live_once_in_the_package():
 @pytest.mark.parametrize(
     "relative,error,words",
     [
-        ("vehicles/no_such_car.csv", FileNotFoundError, "vehicles/ holds shinkansen100.csv"),
+        ("vehicles/no_such_car.csv", FileNotFoundError, "vehicles/ holds fe_car.csv"),
         ("nowhere/x.csv", FileNotFoundError, "./ holds"),
         ("../pyproject.toml", ValueError, "without '..'"),
         ("/etc/passwd", ValueError, "relative"),

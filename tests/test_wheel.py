@@ -23,6 +23,7 @@ import sys
 import sysconfig
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -132,3 +133,32 @@ def test_wheel_cli_modes_psd_sweep_outside_the_checkout(installed):
     )
     sweep = pd.read_csv(installed["work"] / "sweep.csv")
     assert sorted(sweep["v_kmh"]) == [270, 300] and (sweep["index"] > 0).all()
+
+
+def test_wheel_sweeps_the_shipped_fe_car_from_uff_and_equipment(installed):
+    """The example FE car body ships (its UFF mode set included) and sweeps from the fresh
+    install; oracle: the same command in the checkout (print precision)."""
+    from railride import cli
+
+    files = {
+        key: _railride(installed, "data", f"vehicles/fe_car{suffix}").strip()
+        for key, suffix in (
+            ("vehicle", ".csv"),
+            ("modes", "_modes.unv"),
+            ("equipment", "_equipment.csv"),
+        )
+    }
+    tail = ["--points", "A;E", "--speeds-kmh", "300", "--out"]
+    _railride(
+        installed,
+        "sweep",
+        *(a for k, v in files.items() for a in (f"--{k}", v)),
+        *tail,
+        "sweep.csv",
+    )
+    got = pd.read_csv(installed["work"] / "sweep.csv")
+    ref_args = [f"--{k}={ROOT / 'data/vehicles' / Path(v).name}" for k, v in files.items()]
+    ref_out = installed["work"] / "ref.csv"
+    assert cli.main(["sweep", *ref_args, *tail, str(ref_out)]) == 0
+    ref = pd.read_csv(ref_out)
+    np.testing.assert_allclose(got["index"], ref["index"], rtol=1e-9)

@@ -12,12 +12,17 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
 from ._checks import check_array_1d
+
+if TYPE_CHECKING:
+    from .parameters import Vehicle
+    from .track import TrackSpectrum
 
 __all__ = ["harmonic_peak", "ride_tuning_chart", "tuning_chart"]
 
@@ -93,10 +98,10 @@ def harmonic_peak(
 
 
 def ride_tuning_chart(
-    vehicle,
+    vehicle: Vehicle,
     name: str,
     points: dict,
-    spectrum,
+    spectrum: TrackSpectrum,
     speeds_m_s: ArrayLike,
     f_mount_hz: ArrayLike,
     zeta_mount: ArrayLike,

@@ -19,8 +19,12 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ._checks import ParameterError, check_path
+
+if TYPE_CHECKING:
+    from .parameters import Vehicle
 
 __all__ = ["COLUMNS", "Equipment", "den_hartog", "load_equipment", "mount_for"]
 
@@ -145,7 +149,8 @@ def den_hartog(mu: float) -> tuple[float, float]:
     Parameters
     ----------
     mu : float
-        Absorber mass / modal mass of the primary (times the shape value squared), > 0.
+        Mass ratio, dimensionless: absorber mass / modal mass of the primary (times the
+        shape value squared), > 0.
 
     Returns
     -------
@@ -157,7 +162,7 @@ def den_hartog(mu: float) -> tuple[float, float]:
     return 1.0 / (1.0 + mu), math.sqrt(3.0 * mu / (8.0 * (1.0 + mu) ** 3))
 
 
-def load_equipment(path: str | Path, vehicle=None) -> tuple[Equipment, ...]:
+def load_equipment(path: str | Path, vehicle: Vehicle | None = None) -> tuple[Equipment, ...]:
     """Read an equipment file: columns ``name,x_m,y_m,mass_kg,k_n_m,c_ns_m``.
 
     Parameters

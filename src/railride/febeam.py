@@ -22,11 +22,16 @@ lines across the floor: a rigid cross-section moves ``w(x) + y theta(x)``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .beam import bending_roots
+
+if TYPE_CHECKING:
+    from .modeset import ModeTable
+    from .parameters import Vehicle
 
 __all__ = ["FEModes", "beam_matrices", "fe_mode_set", "free_free_modes", "torsion_matrices"]
 
@@ -124,7 +129,8 @@ def free_free_modes(K: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarra
     Parameters
     ----------
     K, M : ndarray (n, n)
-        Symmetric stiffness (positive semi-definite) and mass (positive definite) matrices.
+        Symmetric stiffness (positive semi-definite; N/m, N/rad, N m/rad by DOF) and mass
+        (positive definite; kg, kg m, kg m^2) matrices.
 
     Returns
     -------
@@ -157,7 +163,7 @@ class FEModes:
 
 
 def fe_mode_set(
-    vehicle,
+    vehicle: Vehicle,
     n_elements: int,
     n_bending: int,
     n_torsion: int,
@@ -165,7 +171,7 @@ def fe_mode_set(
     mass_profile: ArrayLike | None = None,
     zeta: float | None = None,
     rigid: bool = True,
-):
+) -> tuple[ModeTable, FEModes]:
     """The free-free FE modes of a beam like the vehicle's car body, as a mode set.
 
     EI is chosen so that a *uniform* beam of the body's mass and length has the vehicle's
@@ -186,10 +192,10 @@ def fe_mode_set(
     y_lines_m : array_like, optional
         Lateral positions of the node lines, m (default: 5 lines across the width).
     mass_profile : array_like (n_elements,), optional
-        Relative mass per length of each element (scaled to the total ``mc``); default
-        uniform.
+        Relative mass per length of each element, dimensionless (scaled to the total
+        ``mc``); default uniform.
     zeta : float, optional
-        Damping ratio of modes the vehicle does not list (default: its last one of the kind).
+        Damping ratio (dimensionless) of modes the vehicle does not list (default: its last one of the kind).
     rigid : bool
         Include the three rigid-body modes (bounce, pitch, roll; near 0 Hz), as an FE
         export would.
@@ -201,6 +207,11 @@ def fe_mode_set(
         mass-normalised (``modal_mass`` 1), unchecked as an FE export is
         (:meth:`railride.modeset.ModeTable.to_mode_set` checks and drops the rigid ones), and
         the section properties used.
+
+    Raises
+    ------
+    ValueError
+        If ``n_elements`` < 2.
     """
     from .modeset import ModeTable
 

@@ -42,12 +42,15 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import ParameterError, check_path
+
+if TYPE_CHECKING:
+    from .parameters import Vehicle
 
 __all__ = [
     "CSV_COLUMNS",
@@ -91,7 +94,7 @@ class ModeSet:
         Generalised masses in the shapes' units (kg for shapes in m per unit modal
         coordinate; 1 for mass-normalised shapes), > 0.
     node_ids : ndarray of int (n_nodes,)
-        Node labels, unique.
+        Node labels (integers, dimensionless), unique.
     node_xy_m : ndarray (n_nodes, 2)
         Node positions x (from the rear end), y (to the right), m; unique, spanning an area.
     shapes : ndarray (n_modes, n_nodes)
@@ -266,6 +269,11 @@ class ModeSet:
         -------
         ndarray (n_modes,)
             Roll per unit modal coordinate (rad for shapes in m).
+
+        Raises
+        ------
+        ParameterError
+            If the node cloud does not straddle y = 0, or x lies outside it.
         """
         lo, hi = self.node_xy_m[:, 1].min(), self.node_xy_m[:, 1].max()
         d = 0.5 * min(-lo, hi)
@@ -335,7 +343,13 @@ class ModeSet:
         )
 
     def message(self) -> str:
-        """One line on the set (and the rigid-body modes dropped), for the CLI."""
+        """One line on the set (and the rigid-body modes dropped), for the CLI.
+
+        Returns
+        -------
+        str
+            The source, the number of modes and nodes and the rigid-body modes dropped.
+        """
         text = f"{self.source}: {self.n_modes} flexible modes at {self.node_ids.size} nodes"
         if self.dropped:
             text += (
@@ -346,9 +360,26 @@ class ModeSet:
 
 
 class ModeTable(NamedTuple):
-    """A mode table as a file holds it, unchecked, rigid-body modes included (the fields of
-    :class:`ModeSet`: names, f_hz in Hz, zeta, modal_mass, node_ids, node_xy_m in m,
-    shapes). The writers take it or a ModeSet."""
+    """A mode table as a file holds it, unchecked, rigid-body modes included; the writers
+    take it or a ModeSet.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Mode names.
+    f_hz : ndarray (n_modes,)
+        Natural frequencies, Hz (rigid-body modes near 0).
+    zeta : ndarray (n_modes,)
+        Viscous damping ratios, dimensionless.
+    modal_mass : ndarray (n_modes,)
+        Generalised masses, kg (1 for mass-normalised shapes).
+    node_ids : ndarray (n_nodes,)
+        Node labels (integers, dimensionless).
+    node_xy_m : ndarray (n_nodes, 2)
+        Node positions, m.
+    shapes : ndarray (n_modes, n_nodes)
+        Vertical displacement per unit modal coordinate, m (m/sqrt(kg) mass-normalised).
+    """
 
     names: tuple
     f_hz: np.ndarray
@@ -729,7 +760,7 @@ def load_mode_set(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
 
 
 # ---------------------------------------------------------------------------- beam shapes
-def sample_beam_modes(vehicle, x_m: ArrayLike, y_m: ArrayLike) -> ModeSet:
+def sample_beam_modes(vehicle: Vehicle, x_m: ArrayLike, y_m: ArrayLike) -> ModeSet:
     """The analytic modes of a vehicle (Eq. 2 bending, Eq. 5 torsion) sampled on a grid.
 
     Node (i, j) sits at ``(x_m[i], y_m[j])``; bending mode n has ``w = X_n(x)`` and modal mass
