@@ -26,8 +26,8 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-
 from _setup import git_state, inputs
+
 from railride import track
 from railride.beam import bending_roots
 from railride.equipment import Equipment, mount_for
@@ -38,7 +38,7 @@ from railride.parameters import with_overrides
 from railride.ride import ride_grid, ride_sweep
 
 if hasattr(os, "sched_setaffinity"):
-    os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
 
 
 def sweep(vehicle, points, spectrum, speeds):
