@@ -148,3 +148,56 @@ def test_sensitivity_evaluator_takes_a_mode_set_and_equipment(example):
     ref = ride_sweep(changed, grid, pts, track.by_name("fra6"), speeds, "partial")
     want = ref.pivot(index="v_m_s", columns="point", values="index")[list(pts)].to_numpy()
     np.testing.assert_allclose(got[0], want, rtol=1e-9)
+
+
+def test_overrides_reach_equipment_and_tabulated_modes(example):
+    """``<body>.<field>`` and ``<mode>.f_hz|zeta`` (--set, studies, sensitivity, explorer)
+    against the vehicle built with the changed body and mode set directly."""
+    from dataclasses import replace
+
+    model = example[0]
+    v = model.vehicle
+    changed = with_overrides(v, {"transformer.k_n_m": 8.0e6, "mode4.f_hz": 9.5, "mode5.zeta": 0.02})
+    (body,) = v.equipment
+    ms = v.mode_set
+    f, z = np.array(ms.f_hz), np.array(ms.zeta)
+    f[ms.names.index("mode4")], z[ms.names.index("mode5")] = 9.5, 0.02
+    direct = replace(
+        v, equipment=(replace(body, k_n_m=8.0e6),), mode_set=replace(ms, f_hz=f, zeta=z)
+    )
+    a, b = build_model(changed), build_model(direct)
+    for m in "MCKD":  # the same matrices, so the same every output
+        np.testing.assert_array_equal(getattr(a, m), getattr(b, m))
+    assert not np.array_equal(a.K, model.K)
+
+
+@pytest.mark.parametrize(
+    "key,value,match",
+    [
+        ("transformer.k_n_m", -1.0, r"k_n_m = -1.0: expected > 0 N/m"),
+        ("transformer.x_m", 30.0, r"equipment 'transformer'.*30"),
+        ("mode4.f_hz", 0.0, r"mode 'mode4': f_hz = 0.0: expected a finite frequency > 0 Hz"),
+        ("mode4.zeta", 1.5, r"mode 'mode4': zeta = 1.5"),
+        ("mode4.modal_mass", 2.0, r"override .mode4.modal_mass.*tabulated modes \[.mode4."),
+        ("tank.k_n_m", 1e6, r"override .tank.k_n_m.*the equipment \[.transformer.\]"),
+    ],
+)
+def test_bad_overrides_of_equipment_and_tabulated_modes(example, key, value, match):
+    from railride.parameters import ParameterError
+
+    with pytest.raises(ParameterError, match=match):
+        with_overrides(example[0].vehicle, {key: value})
+
+
+def test_cli_set_changes_the_equipment(tmp_path, example):
+    model, points = example
+    out = tmp_path / "sweep.csv"
+    args = ["sweep", "--vehicle", str(CAR), "--modes", str(UNV), "--equipment", str(EQUIP)]
+    args += ["--set", "transformer.k_n_m=8e6", "--points", "A", "--speeds-kmh", "300"]
+    assert cli.main([*args, "--coherence", "partial", "--out", str(out)]) == 0
+    changed = build_model(with_overrides(model.vehicle, {"transformer.k_n_m": 8e6}))
+    speeds = np.array([300.0]) / 3.6
+    grid = ride_grid(changed, v_min_m_s=speeds.min())
+    ref = ride_sweep(changed, grid, {"A": points["A"]}, track.by_name("fra6"), speeds)
+    # UFF's 6 digits against the library's read of the same file: the same model
+    np.testing.assert_allclose(pd.read_csv(out)["index"], ref["index"], rtol=1e-6)

@@ -622,7 +622,10 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
     overrides : mapping of str to float
         Keys are symbols of :data:`PARAMETER_SPEC` (value in its SI unit, e.g. ``"ks": 1.5e6``
         in N/m) or ``"<kind><order>.<field>"`` for a flexible mode, field ``f_hz`` (Hz) or
-        ``zeta`` (-), e.g. ``"bending1.f_hz": 9.22``.
+        ``zeta`` (-), e.g. ``"bending1.f_hz": 9.22``; ``"<mode>.f_hz|zeta"`` for a mode of a
+        tabulated mode set (``"fe4.f_hz": 9.5``) and ``"<equipment>.<field>"`` for an
+        equipment body, field ``mass_kg`` (kg), ``k_n_m`` (N/m), ``c_ns_m`` (N s/m), ``x_m``
+        or ``y_m`` (m), e.g. ``"transformer.k_n_m": 8e6``.
 
     Returns
     -------
@@ -640,6 +643,11 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
     scalars: dict[str, float] = {}
     modes = {(m.kind, m.order): m for m in vehicle.modes}
     valid = f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}"
+    extras = _ExtraOverrides(vehicle)
+    if extras.modes:
+        valid += f"; '<mode>.f_hz|zeta' for the tabulated modes {extras.modes}"
+    if extras.bodies:
+        valid += f"; '<body>.{'|'.join(extras.BODY_FIELDS)}' for the equipment {extras.bodies}"
     for key, raw in overrides.items():
         name, _, fld = str(key).partition(".")
         kind = name.rstrip("0123456789")
@@ -650,7 +658,8 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
             and not order.startswith("0")
             and fld in ("f_hz", "zeta")
         )
-        if key not in PARAMETER_SPEC and not is_mode:
+        is_extra = key not in PARAMETER_SPEC and not is_mode and extras.takes(name, fld)
+        if key not in PARAMETER_SPEC and not is_mode and not is_extra:
             raise _fail(source, f"override {key!r}", raw, valid)
         try:
             if isinstance(raw, bool):
@@ -661,6 +670,9 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
         if key in PARAMETER_SPEC:
             scalars[key] = value
             continue
+        if is_extra:
+            extras.set(name, fld, value)
+            continue
         mode = modes.get((kind, int(order)))
         if mode is None:
             raise _fail(
@@ -670,7 +682,60 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
                 f"a mode of the vehicle: {sorted(f'{k}{o}' for k, o in modes)}",
             )
         modes[kind, int(order)] = replace(mode, **{fld: value})
-    return replace(vehicle, **scalars, modes=tuple(modes.values()), source=source)
+    return replace(
+        vehicle, **scalars, modes=tuple(modes.values()), **extras.fields(source), source=source
+    )
+
+
+class _ExtraOverrides:
+    """Overrides of a tabulated mode set's modes (``f_hz``, ``zeta``) and of equipment bodies
+    (``mass_kg``, ``k_n_m``, ``c_ns_m``, ``x_m``, ``y_m``), by name: with_overrides' part."""
+
+    MODE_FIELDS = ("f_hz", "zeta")
+    BODY_FIELDS = ("mass_kg", "k_n_m", "c_ns_m", "x_m", "y_m")
+
+    def __init__(self, vehicle: Vehicle) -> None:
+        self.vehicle = vehicle
+        ms = vehicle.mode_set
+        self.modes = list(ms.names) if ms is not None else []
+        self.bodies = [e.name for e in vehicle.equipment]
+        self.changes: dict[tuple[str, str], float] = {}
+
+    def takes(self, name: str, fld: str) -> bool:
+        if name in self.modes and name in self.bodies:
+            raise ParameterError(
+                f"{self.vehicle.source}: override '{name}.{fld}': {name!r} names both a mode "
+                "and an equipment body; rename one"
+            )
+        return (name in self.modes and fld in self.MODE_FIELDS) or (
+            name in self.bodies and fld in self.BODY_FIELDS
+        )
+
+    def set(self, name: str, fld: str, value: float) -> None:
+        self.changes[name, fld] = value
+
+    def fields(self, source: str) -> dict:
+        out: dict = {}
+        ms = self.vehicle.mode_set
+        mode_changes = {k: v for k, v in self.changes.items() if k[0] in self.modes}
+        if mode_changes:
+            arrays = {f: np.array(getattr(ms, f), dtype=float) for f in self.MODE_FIELDS}
+            for (name, fld), value in mode_changes.items():
+                arrays[fld][self.modes.index(name)] = value
+            out["mode_set"] = replace(ms, **arrays, source=f"{ms.source} with overrides")
+        body_changes = {k: v for k, v in self.changes.items() if k[0] in self.bodies}
+        if body_changes:
+            out["equipment"] = tuple(
+                replace(
+                    e,
+                    **{f: v for (n, f), v in body_changes.items() if n == e.name},
+                    source=f"{e.source} with overrides",
+                )
+                if any(n == e.name for n, _ in body_changes)
+                else e
+                for e in self.vehicle.equipment
+            )
+        return out
 
 
 def moved_points(

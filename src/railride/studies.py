@@ -635,11 +635,13 @@ class Evaluator:
 
     def _output_rows(self, model: Model, parts) -> dict[str, np.ndarray]:
         """Floor rows of the points; they depend only on L, Lc, the mode counts and a tabulated
-        mode set (which overrides leave alone), so designs that change masses, springs or mode
-        frequencies reuse them (the beam shapes cost)."""
+        set's shapes (which overrides leave alone), so designs that change masses, springs or
+        mode frequencies reuse them (the beam shapes cost)."""
         v = model.vehicle
         key = (v.L, v.Lc, model.n_bending, model.n_torsion, model.n_tabulated, model.n_dof)
-        key += (id(v.mode_set), tuple(parts))  # a tabulated set's rows: its own shapes
+        ms = v.mode_set  # a tabulated set's rows: its shapes and nodes (overrides keep them)
+        key += (None if ms is None else (ms.shapes.tobytes(), ms.node_xy_m.tobytes()),)
+        key += (tuple(parts),)
         if key not in self._rows:
             self._rows[key] = {
                 k: model.body_vector(p.x_m, p.y_m, parts=parts) for k, p in self.points.items()
