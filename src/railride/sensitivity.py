@@ -159,6 +159,9 @@ class SensitivitySheet:
         The varied parameters.
     description : str
         Free text.
+    files : tuple of (str, str)
+        The sheet's own input files, ``(key, path)`` for ``vehicle``, ``modes``, ``points``,
+        ``equipment`` (paths relative to the repository root); empty: the pipeline's vehicle.
     """
 
     n: int
@@ -173,6 +176,7 @@ class SensitivitySheet:
     grid: tuple[tuple[str, float], ...]
     parameters: tuple[ParameterRange, ...]
     description: str = ""
+    files: tuple[tuple[str, str], ...] = ()
 
     @property
     def names(self) -> list[str]:
@@ -198,7 +202,13 @@ _SHEET_KEYS = {
     "n_resamples": int,
     "grid": dict,
     "parameters": list,
+    "vehicle": str,
+    "modes": str,
+    "points": str,
+    "equipment": str,
 }
+#: Optional keys of the sheet: its own car (any car body: a mode set, equipment).
+_FILE_KEYS = ("vehicle", "modes", "points", "equipment")
 
 
 def load_sheet(path: str | os.PathLike[str]) -> SensitivitySheet:
@@ -233,7 +243,7 @@ def load_sheet(path: str | os.PathLike[str]) -> SensitivitySheet:
     if not isinstance(data, Mapping):
         raise ValueError(f"{where}: expected a mapping of {sorted(_SHEET_KEYS)}")  # noqa: TRY004
     unknown = sorted(set(data) - set(_SHEET_KEYS))
-    missing = sorted(set(_SHEET_KEYS) - set(data) - {"description", "grid"})
+    missing = sorted(set(_SHEET_KEYS) - set(data) - {"description", "grid", *_FILE_KEYS})
     if unknown or missing:
         raise ValueError(f"{where}: unknown keys {unknown}, missing keys {missing}")
     for key, kind in _SHEET_KEYS.items():
@@ -283,7 +293,22 @@ def load_sheet(path: str | os.PathLike[str]) -> SensitivitySheet:
         grid=tuple(sorted((data.get("grid") or {}).items())),
         parameters=ranges,
         description=str(data.get("description", "")),
+        files=_sheet_files(data, where),
     )
+
+
+def _sheet_files(data: Mapping, where: str) -> tuple[tuple[str, str], ...]:
+    """The sheet's own vehicle files; modes and points default to the files beside the
+    vehicle (``<stem>_modes.csv``, ``<stem>_points.csv``), as everywhere else."""
+    given = {k: data[k] for k in _FILE_KEYS if data.get(k) is not None}
+    if not given:
+        return ()
+    if "vehicle" not in given:
+        raise ValueError(f"{where}: {sorted(given)} given without vehicle: give the vehicle too")
+    stem = given["vehicle"].rsplit(".", 1)[0]
+    given.setdefault("modes", f"{stem}_modes.csv")
+    given.setdefault("points", f"{stem}_points.csv")
+    return tuple((k, given[k]) for k in _FILE_KEYS if k in given)
 
 
 def _check_n(n: int) -> int:

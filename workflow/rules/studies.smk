@@ -189,7 +189,7 @@ if SENSITIVITY_SHEET:
 
     rule sensitivity_shard:
         input:
-            **VEHICLE_INPUTS,
+            **{**VEHICLE_INPUTS, **dict(SENSITIVITY.files)},
             sheet=SENSITIVITY_SHEET,
             design=rules.sensitivity_design.output.design,
             study_lib=STUDY_LIB,

@@ -9,6 +9,10 @@ required: [n, seed, shards, speeds_kmh, coherence, point_names, definition, conf
            n_resamples, parameters]
 properties:
   description: {type: string}
+  vehicle: {type: string}
+  modes: {type: string}
+  points: {type: string}
+  equipment: {type: string}
   n: {type: integer, minimum: 2}
   seed: {type: integer, minimum: 0}
   shards: {type: integer, minimum: 1, maximum: 10000}

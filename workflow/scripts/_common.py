@@ -68,7 +68,8 @@ def load_vehicle_points(snakemake):
     at = _reading_inputs(snakemake)
     if at is not None:
         return at.vehicle, at.points
-    vehicle = load_vehicle(snakemake.input.vehicle, snakemake.input.modes)
+    equipment = getattr(snakemake.input, "equipment", None)  # a sensitivity sheet's own car
+    vehicle = load_vehicle(snakemake.input.vehicle, snakemake.input.modes, equipment=equipment)
     return vehicle, load_points(snakemake.input.points, vehicle)
 
 
