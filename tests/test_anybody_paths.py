@@ -201,3 +201,16 @@ def test_cli_set_changes_the_equipment(tmp_path, example):
     ref = ride_sweep(changed, grid, {"A": points["A"]}, track.by_name("fra6"), speeds)
     # UFF's 6 digits against the library's read of the same file: the same model
     np.testing.assert_allclose(pd.read_csv(out)["index"], ref["index"], rtol=1e-6)
+
+
+def test_the_bending_chart_of_a_tabulated_car_says_what_to_do(capsys):
+    args = ["chart", "--vehicle", str(CAR), "--modes", str(UNV), "--points", "A"]
+    assert cli.main(args) == 2
+    err = capsys.readouterr().err
+    assert "has no analytic bending1" in err and "--tune NAME" in err
+
+
+def test_a_mode_change_on_the_rigid_body_is_refused(capsys):
+    args = ["sweep", "--vehicle", str(CAR), "--modes", str(UNV), "--rigid"]
+    assert cli.main([*args, "--set", "mode4.f_hz=9.5", "--points", "A"]) == 2
+    assert "leaves out the tabulated modes" in capsys.readouterr().err

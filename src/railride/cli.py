@@ -221,6 +221,15 @@ def _build(args):
                     f"--set {item!r}: the model uses {used} {kind} mode(s) "
                     "(--rigid, --n-bending, --n-torsion), so this change would have no effect"
                 )
+        if (
+            vehicle.mode_set is not None
+            and not model.n_tabulated
+            and name in vehicle.mode_set.names
+        ):
+            raise ValueError(
+                f"--set {item!r}: the rigid car body (--rigid) leaves out the tabulated modes, "
+                "so this change would have no effect"
+            )
     if not plausibility:  # outside the ranges: the eigen-analysis must still be a vehicle's
         _checked_modes(model)
     return model
@@ -559,6 +568,12 @@ def _cmd_chart(args) -> int:
     model = _build(args)
     if args.tune:
         return _tune_chart(args, model, values)
+    if model.n_tabulated:
+        raise ValueError(
+            f"chart --parameter {args.parameter}: the car body's modes are the tabulated set of "
+            f"{model.vehicle.mode_set.source}, which has no analytic bending1; chart an "
+            "equipment body with --tune NAME, or vary a mode with --set <mode>.f_hz=VALUE"
+        )
     if model.is_rigid or model.n_bending < 1:
         raise ValueError("chart: the car body needs its first bending mode (drop --rigid)")
     points = _parse_points(args.points, args.points_file, model.vehicle)
