@@ -425,32 +425,9 @@ class Vehicle:
 
     def _check_body_extras(self) -> None:
         """A tabulated mode set (instead of analytic modes) and the under-floor equipment."""
-        from .equipment import Equipment
-        from .modeset import ModeSet
+        from .carbody import check_extras
 
-        if self.mode_set is not None:
-            if not isinstance(self.mode_set, ModeSet):
-                raise _fail(self.source, "mode_set", self.mode_set, "a railride.modeset.ModeSet")
-            if self.modes:
-                raise _fail(
-                    self.source,
-                    "modes",
-                    f"{len(self.modes)} analytic modes",
-                    "none with a tabulated mode set (its modes are the car body's)",
-                )
-        if isinstance(self.equipment, (str, bytes)) or not isinstance(
-            self.equipment, (tuple, list)
-        ):
-            raise _fail(self.source, "equipment", self.equipment, "a tuple of Equipment")
-        seen = set()
-        for e in self.equipment:
-            if not isinstance(e, Equipment):
-                raise _fail(self.source, "equipment", e, "a railride.equipment.Equipment")
-            if e.name in seen:
-                raise _fail(self.source, f"equipment {e.name!r}", "duplicate", "unique names")
-            seen.add(e.name)
-            self.check_floor(e.x_m, e.y_m, f"{e.source}: equipment {e.name!r}")
-        object.__setattr__(self, "equipment", tuple(self.equipment))
+        object.__setattr__(self, "equipment", check_extras(self))
 
     def _check_geometry(self) -> None:
         """Hard geometric limits: what lies on or under the car body must be inside it."""
@@ -643,7 +620,9 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
     scalars: dict[str, float] = {}
     modes = {(m.kind, m.order): m for m in vehicle.modes}
     valid = f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}"
-    extras = _ExtraOverrides(vehicle)
+    from .carbody import ExtraOverrides
+
+    extras = ExtraOverrides(vehicle)
     if extras.modes:
         valid += f"; '<mode>.f_hz|zeta' for the tabulated modes {extras.modes}"
     if extras.bodies:
@@ -683,59 +662,8 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
             )
         modes[kind, int(order)] = replace(mode, **{fld: value})
     return replace(
-        vehicle, **scalars, modes=tuple(modes.values()), **extras.fields(source), source=source
+        vehicle, **scalars, modes=tuple(modes.values()), **extras.fields(), source=source
     )
-
-
-class _ExtraOverrides:
-    """Overrides of a tabulated mode set's modes (``f_hz``, ``zeta``) and of equipment bodies
-    (``mass_kg``, ``k_n_m``, ``c_ns_m``, ``x_m``, ``y_m``), by name: with_overrides' part."""
-
-    MODE_FIELDS = ("f_hz", "zeta")
-    BODY_FIELDS = ("mass_kg", "k_n_m", "c_ns_m", "x_m", "y_m")
-
-    def __init__(self, vehicle: Vehicle) -> None:
-        self.vehicle = vehicle
-        ms = vehicle.mode_set
-        self.modes = list(ms.names) if ms is not None else []
-        self.bodies = [e.name for e in vehicle.equipment]
-        self.changes: dict[tuple[str, str], float] = {}
-
-    def takes(self, name: str, fld: str) -> bool:
-        if name in self.modes and name in self.bodies:
-            raise ParameterError(
-                f"{self.vehicle.source}: override '{name}.{fld}': {name!r} names both a mode "
-                "and an equipment body; rename one"
-            )
-        return (name in self.modes and fld in self.MODE_FIELDS) or (
-            name in self.bodies and fld in self.BODY_FIELDS
-        )
-
-    def set(self, name: str, fld: str, value: float) -> None:
-        self.changes[name, fld] = value
-
-    def fields(self, source: str) -> dict:
-        out: dict = {}
-        ms = self.vehicle.mode_set
-        mode_changes = {k: v for k, v in self.changes.items() if k[0] in self.modes}
-        if mode_changes:
-            arrays = {f: np.array(getattr(ms, f), dtype=float) for f in self.MODE_FIELDS}
-            for (name, fld), value in mode_changes.items():
-                arrays[fld][self.modes.index(name)] = value
-            out["mode_set"] = replace(ms, **arrays, source=f"{ms.source} with overrides")
-        body_changes = {k: v for k, v in self.changes.items() if k[0] in self.bodies}
-        if body_changes:
-            out["equipment"] = tuple(
-                replace(
-                    e,
-                    **{f: v for (n, f), v in body_changes.items() if n == e.name},
-                    source=f"{e.source} with overrides",
-                )
-                if any(n == e.name for n, _ in body_changes)
-                else e
-                for e in self.vehicle.equipment
-            )
-        return out
 
 
 def moved_points(

@@ -42,6 +42,7 @@ LIB_COMPUTE = [
     f"src/railride/{m}.py"
     for m in (
         "beam",
+        "carbody",
         "cli",
         "comfort",
         "delays",
