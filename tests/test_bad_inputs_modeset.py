@@ -238,3 +238,39 @@ def test_cli_refuses_a_point_outside_the_node_cloud(tmp_path, vehicle):
         check=False,
     )
     assert out.returncode == 2 and "outside the node cloud" in out.stderr, out.stderr
+
+
+def test_sizes_are_refused_up_front(tmp_path, good, vehicle):
+    """Sizes a user controls (the file, the number of modes, the tuning grid) are refused
+    before the work, with what it would cost."""
+    from railride import track
+    from railride.absorber import MAX_RIDE_CELLS, ride_tuning_chart
+    from railride.equipment import Equipment, mount_for
+    from railride.modeset import MAX_FILE_BYTES, MAX_MODES, ModeSet
+
+    big = tmp_path / "huge.csv"
+    with big.open("wb") as fh:  # a sparse file: no disk used, nothing read
+        fh.truncate(MAX_FILE_BYTES + 1)
+    with pytest.raises(ParameterError, match=r"huge.csv: 256 MiB: expected a mode set of at most"):
+        load_mode_set(big)
+
+    n = MAX_MODES + 1
+    with pytest.raises(ParameterError, match=rf"{n} flexible modes: expected at most {MAX_MODES}"):
+        ModeSet(
+            tuple(f"m{k}" for k in range(n)),
+            np.full(n, 10.0),
+            np.full(n, 0.01),
+            np.ones(n),
+            good.node_ids,
+            good.node_xy_m,
+            np.ones((n, good.node_ids.size)),
+        )
+
+    from dataclasses import replace
+
+    box = Equipment("box", 12.25, 0.0, 1000.0, *mount_for(1000.0, 8.0, 0.1))
+    v = replace(vehicle, equipment=(box,))
+    f = np.linspace(5, 10, 101)
+    z = np.linspace(0.01, 0.3, MAX_RIDE_CELLS // 101 + 1)
+    with pytest.raises(ValueError, match=r"101 x 20 = 2020 cells: expected at most 2000"):
+        ride_tuning_chart(v, "box", {}, track.by_name("fra6"), [80.0], f, z)

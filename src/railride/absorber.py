@@ -24,7 +24,11 @@ if TYPE_CHECKING:
     from .parameters import Vehicle
     from .track import TrackSpectrum
 
-__all__ = ["harmonic_peak", "ride_tuning_chart", "tuning_chart"]
+__all__ = ["MAX_RIDE_CELLS", "harmonic_peak", "ride_tuning_chart", "tuning_chart"]
+
+#: Cells of a ride tuning chart at most: each builds a model, a grid and a sweep (about
+#: 0.06 s on one core for the example car, two speeds, one point; more with more speeds).
+MAX_RIDE_CELLS = 2000
 
 
 def tuning_chart(
@@ -139,7 +143,8 @@ def ride_tuning_chart(
     Raises
     ------
     ValueError
-        If the vehicle has no equipment of that name.
+        If the vehicle has no equipment of that name, or the grid has more than
+        :data:`MAX_RIDE_CELLS` cells (refused before any work, with the time it would take).
     """
     from .model import build_model
     from .ride import PAPER_DEFINITION, ride_grid, ride_sweep
@@ -150,6 +155,14 @@ def ride_tuning_chart(
             f"equipment = {name!r}: expected one of the vehicle's bodies {sorted(bodies)}"
         )
     speeds = check_array_1d("speeds_m_s", speeds_m_s, 0.0, 1e3, "m/s", open_lo=True)
+    nf, nz = np.size(f_mount_hz), np.size(zeta_mount)
+    if nf * nz > MAX_RIDE_CELLS:
+        raise ValueError(
+            f"f_mount_hz x zeta_mount = {nf} x {nz} = {nf * nz} cells: expected at most "
+            f"{MAX_RIDE_CELLS} (each builds a model, a grid and a sweep: at ~0.06 s a cell, "
+            f"{nf * nz * 0.06 / 60:.0f} min or more); chart a coarse grid, then refine "
+            "around its optimum"
+        )
     definition = PAPER_DEFINITION if definition is None else definition
 
     def others(e):

@@ -54,6 +54,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CSV_COLUMNS",
+    "MAX_FILE_BYTES",
+    "MAX_MODES",
     "RIGID_BODY_HZ",
     "ModeSet",
     "ModeTable",
@@ -70,6 +72,14 @@ __all__ = [
 #: A car body's first flexible mode lies above 5 Hz; its suspension modes (about 1 Hz) are
 #: not modes of the free body.
 RIGID_BODY_HZ = 0.5
+
+#: Flexible modes of a set at most: each is a DOF of the model, whose eigen-solve grows as
+#: the cube of the DOFs (500 modes: about 1 s; ride comfort needs the modes below ~100 Hz).
+MAX_MODES = 500
+
+#: Size of a mode-set file at most, bytes: the readers hold the whole table in memory, about
+#: ten times the file for the CSV (256 MiB: ~4 million rows of shapes).
+MAX_FILE_BYTES = 256 * 2**20
 
 #: Columns of the tidy CSV layout, one row per (mode, node).
 CSV_COLUMNS = ("mode", "f_hz", "zeta", "modal_mass", "node", "x_m", "y_m", "w")
@@ -123,6 +133,12 @@ class ModeSet:
         n = len(names)
         if n == 0:
             raise ParameterError(f"{src}: no flexible modes (after dropping rigid-body modes)")
+        if n > MAX_MODES:
+            raise ParameterError(
+                f"{src}: {n} flexible modes: expected at most {MAX_MODES} (each is a DOF of the "
+                f"model; its eigen-solve grows as the cube of the DOFs: ~{(n / MAX_MODES) ** 3:.0f} "
+                "s or more); keep the modes below about 100 Hz, the ride band's top"
+            )
         for name in names:
             if not isinstance(name, str) or not _NAME.match(name):
                 raise ParameterError(
@@ -750,8 +766,21 @@ def load_mode_set(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
     Returns
     -------
     ModeSet
+
+    Raises
+    ------
+    ParameterError
+        A file above :data:`MAX_FILE_BYTES` (before reading it), or the reader's errors.
     """
     path = check_path("modes", path)
+    size = path.stat().st_size if path.is_file() else 0
+    if size > MAX_FILE_BYTES:
+        raise ParameterError(
+            f"{path}: {size / 2**20:.0f} MiB: expected a mode set of at most "
+            f"{MAX_FILE_BYTES / 2**20:.0f} MiB (reading holds the table in memory, about ten "
+            f"times the file for the CSV: ~{10 * size / 2**30:.1f} GiB); export the floor nodes "
+            "only and the modes below about 100 Hz"
+        )
     uff = path.suffix.lower() in _UFF_SUFFIXES
     if not uff and path.is_file():
         with path.open(encoding="utf-8", errors="replace") as fh:
