@@ -214,3 +214,30 @@ def test_a_mode_change_on_the_rigid_body_is_refused(capsys):
     args = ["sweep", "--vehicle", str(CAR), "--modes", str(UNV), "--rigid"]
     assert cli.main([*args, "--set", "mode4.f_hz=9.5", "--points", "A"]) == 2
     assert "leaves out the tabulated modes" in capsys.readouterr().err
+
+
+def test_the_explorer_page_has_sliders_for_the_set_and_the_mounts(example):
+    """The page's controls: every tabulated mode and the equipment mounts; a slider release
+    gives the engine's result for that override (the engine is tested against ride_sweep)."""
+    pytest.importorskip("bokeh")
+    from bokeh.document import Document
+
+    from railride.explore.app import ExplorerApp
+    from railride.explore.engine import Explorer
+
+    model, points = example
+    app = ExplorerApp(Document(), Explorer(model.vehicle, points))
+    assert {"mode4.f_hz", "mode9.zeta", "transformer.k_n_m", "transformer.c_ns_m"} <= set(
+        app.controls
+    )
+    app.controls["transformer.k_n_m"]._on_slider("value_throttled", None, 8.0e6)
+    (body,) = app.result.vehicle.equipment
+    assert body.k_n_m == 8.0e6
+    ref = Explorer(model.vehicle, points).evaluate({"transformer.k_n_m": 8.0e6}, app.point)
+    # the page's engine reuses the file design's grid, the fresh one builds its own: the
+    # explorer's grid tolerance (tests/test_explore.py, 1e-9)
+    np.testing.assert_allclose(
+        app.result.index("flexible", app.coherence),
+        ref.index("flexible", app.coherence),
+        rtol=1e-9,
+    )

@@ -55,12 +55,15 @@ from bokeh.models import (
 from bokeh.plotting import figure
 
 from .. import track as trk
-from ..parameters import PARAMETER_SPEC, FloorPoint, ParameterError, Vehicle
+from ..parameters import FloorPoint, ParameterError, Vehicle
 from ..ride import DEFINITIONS, PAPER_DEFINITION
 from .engine import (
     BODIES,
+    SLIDER_PARAMETERS,
     Explorer,
     curves_table,
+    design_controls,
+    design_value,
     modes_table,
     parse_assignment,
     psd_table,
@@ -69,9 +72,6 @@ from .engine import (
 )
 
 __all__ = ["ExplorerApp", "make_application", "serve"]
-
-#: Vehicle parameters with a slider (more with the free ``NAME=VALUE`` box).
-SLIDER_PARAMETERS = ("ks", "cs", "kp", "cp")
 
 #: Default speed of the PSD view, km/h (the paper's 298.8 km/h = 83 m/s, on the speed grid).
 DEFAULT_V_KMH = 298.8
@@ -322,41 +322,8 @@ class ExplorerApp:
     def _build_controls(self) -> None:
         v = self.ex.vehicle
         self.controls: dict[str, _Control] = {}
-        for key in SLIDER_PARAMETERS:
-            value = getattr(v, key)
-            unit, desc = PARAMETER_SPEC[key][:2]
-            self.controls[key] = _Control(
-                key,
-                f"{key} {desc.split(' per ')[0]}",
-                unit,
-                value,
-                0.0,
-                4 * value,
-                value / 100,
-                self._apply,
-            )
-        for m in sorted(v.modes, key=lambda m: (m.kind, m.order)):
-            key = f"{m.kind}{m.order}"
-            self.controls[f"{key}.f_hz"] = _Control(
-                f"{key}.f_hz",
-                f"{key} frequency",
-                "Hz",
-                m.f_hz,
-                round(0.5 * m.f_hz, 2),
-                round(1.5 * m.f_hz, 2),
-                0.01,
-                self._apply,
-            )
-            self.controls[f"{key}.zeta"] = _Control(
-                f"{key}.zeta",
-                f"{key} damping ratio",
-                "-",
-                m.zeta,
-                0.0,
-                max(0.05, 4 * m.zeta),
-                0.0005,
-                self._apply,
-            )
+        for key, title, unit, value, start, end, step in design_controls(v):
+            self.controls[key] = _Control(key, title, unit, value, start, end, step, self._apply)
         self.set_box = TextInput(
             title="any parameter, NAME=VALUE in SI units (as --set)",
             placeholder="e.g. mc=18000 or torsion1.zeta=0.02",
@@ -760,13 +727,8 @@ class ExplorerApp:
     def _sync_controls(self) -> None:
         """Show the committed state in every control (a refused value is taken back)."""
         v = self.result.vehicle
-        modes = {f"{m.kind}{m.order}": m for m in v.modes}
         for key, control in self.controls.items():
-            if "." in key:
-                name, field = key.split(".")
-                control.show(getattr(modes[name], field))
-            else:
-                control.show(getattr(v, key))
+            control.show(design_value(v, key))
         self.x_control.show(self.point.x_m)
         self.y_control.show(self.point.y_m)
         self.speed_control.show(self.v_kmh)

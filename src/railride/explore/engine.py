@@ -62,6 +62,8 @@ __all__ = [
     "DesignResult",
     "Explorer",
     "curves_table",
+    "design_controls",
+    "design_value",
     "modes_table",
     "parse_assignment",
     "psd_table",
@@ -502,6 +504,86 @@ class Explorer:
 
 
 # ---------------------------------------------------------------------------- tables
+#: Vehicle parameters with a slider (more with the free ``NAME=VALUE`` box).
+SLIDER_PARAMETERS = ("ks", "cs", "kp", "cp")
+
+
+def design_controls(vehicle: Vehicle) -> list[tuple]:
+    """The explorer's sliders for a vehicle: the suspension, each flexible mode (analytic or
+    of a tabulated set: frequency, damping ratio) and each equipment body's mounts.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The file's design.
+
+    Returns
+    -------
+    list of (key, title, unit, value, start, end, step)
+        ``key`` a :func:`railride.parameters.with_overrides` name, its value in the file,
+        the slider's range and step (in ``unit``).
+    """
+    from ..parameters import PARAMETER_SPEC
+
+    out = []
+    for key in SLIDER_PARAMETERS:
+        value = getattr(vehicle, key)
+        unit, desc = PARAMETER_SPEC[key][:2]
+        out.append(
+            (key, f"{key} {desc.split(' per ')[0]}", unit, value, 0.0, 4 * value, value / 100)
+        )
+    modes = [(f"{m.kind}{m.order}", m.f_hz, m.zeta) for m in sorted(vehicle.modes, key=_order)]
+    ms = vehicle.mode_set
+    if ms is not None:
+        modes += [(n, float(f), float(z)) for n, f, z in zip(ms.names, ms.f_hz, ms.zeta)]
+    for key, f, z in modes:
+        out.append(
+            (f"{key}.f_hz", f"{key} frequency", "Hz", f, round(0.5 * f, 2), round(1.5 * f, 2), 0.01)
+        )
+        out.append((f"{key}.zeta", f"{key} damping ratio", "-", z, 0.0, max(0.05, 4 * z), 0.0005))
+    for e in vehicle.equipment:
+        for fld, label, unit in (
+            ("k_n_m", "mount stiffness", "N/m"),
+            ("c_ns_m", "mount damping", "N s/m"),
+        ):
+            value = getattr(e, fld)
+            top = 4 * value if value > 0 else 1e5
+            out.append((f"{e.name}.{fld}", f"{e.name} {label}", unit, value, 0.0, top, top / 400))
+    return out
+
+
+def _order(m) -> tuple:
+    return (m.kind, m.order)
+
+
+def design_value(vehicle: Vehicle, key: str) -> float:
+    """The value of a :func:`design_controls` key in a vehicle.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A design.
+    key : str
+        A slider's key (a vehicle parameter, ``<mode>.f_hz|zeta`` or ``<body>.<field>``).
+
+    Returns
+    -------
+    float
+        In the key's unit.
+    """
+    if "." not in key:
+        return float(getattr(vehicle, key))
+    name, fld = key.split(".")
+    for m in vehicle.modes:
+        if f"{m.kind}{m.order}" == name:
+            return float(getattr(m, fld))
+    ms = vehicle.mode_set
+    if ms is not None and name in ms.names:
+        return float(getattr(ms, fld)[ms.names.index(name)])
+    (body,) = (e for e in vehicle.equipment if e.name == name)
+    return float(getattr(body, fld))
+
+
 def vehicle_table(vehicle: Vehicle, reference: Vehicle | None = None) -> pd.DataFrame:
     """The vehicle file (``symbol, value, unit, description, source``) of a design.
 
