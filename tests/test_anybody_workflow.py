@@ -101,3 +101,46 @@ def test_a_sheet_names_its_car_whole(tmp_path):
     )
     p.write_text("n: 4\n" + head)
     assert load_sheet(p).files == ()
+
+
+STUDY = """
+description: the FE car with and without its transformer
+defaults:
+  vehicle: data/vehicles/fe_car.csv
+  modes: data/vehicles/fe_car_modes.unv
+  point_names: [A]
+  speeds_kmh: [300.0]
+  coherence: partial
+grid: {max_panel_hz: 4.0, relative_panel: 0.2, order: 4}
+scenarios:
+  - {scenario: bare}
+  - {scenario: transformer, equipment: data/vehicles/fe_car_equipment.csv}
+"""
+
+
+def test_a_study_sheet_with_a_uff_mode_set_and_equipment_runs_in_the_workflow(tmp_path):
+    """The study schema takes modes: *.unv and equipment:; oracle: evaluate_scenario of the
+    same sheet in-process (the workflow's rule calls it: equal to the CSV's %.10g)."""
+    from railride.studies import evaluate_scenario, load_study
+
+    ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", ".snakemake")
+    shutil.copy2(ROOT / "Snakefile", tmp_path / "Snakefile")
+    for sub in ("config", "workflow", "data", "src"):
+        shutil.copytree(ROOT / sub, tmp_path / sub, ignore=ignore, symlinks=True)
+    (tmp_path / "config" / "studies" / "fecar.yaml").write_text(STUDY)
+    studies = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["studies"]
+    studies.update(sheets=["fecar"])
+    (tmp_path / "test.yaml").write_text(yaml.safe_dump({"studies": studies}))
+    targets = [f"results/studies/fecar/{s}/sweep.csv" for s in ("bare", "transformer")]
+    cmd = [sys.executable, "-m", "snakemake", *targets, "--cores", "1"]
+    cmd += ["--directory", str(tmp_path), "--configfile", "test.yaml"]
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    study = load_study(tmp_path / "config" / "studies" / "fecar.yaml", tmp_path)
+    values = {}
+    for scenario, target in zip(study.scenarios, targets):
+        got = pd.read_csv(tmp_path / target)["index"].to_numpy()
+        ref = evaluate_scenario(scenario, tmp_path)["index"].to_numpy()
+        np.testing.assert_allclose(got, ref, rtol=1e-9)
+        values[scenario.name] = got[0]
+    assert values["transformer"] < 0.6 * values["bare"]  # the absorber's effect (tutorial: 0.49)

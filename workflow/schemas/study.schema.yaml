@@ -15,7 +15,8 @@ $defs:
     type: object
     properties:
       vehicle: {type: string, pattern: "\\.csv$"}
-      modes: {type: string, pattern: "\\.csv$"}
+      modes: {type: string, pattern: "\\.([cC][sS][vV]|[uU][nN][vV]|[uU][fF][fF])$"}
+      equipment: {type: string, pattern: "\\.csv$"}
       points: {type: string, pattern: "\\.csv$"}
       point_names:
         type: array
