@@ -129,6 +129,38 @@ def test_uff_and_csv_of_one_fe_set_agree(vehicle, points, tmp_path):
     np.testing.assert_allclose(ib, ia, rtol=5e-5)
 
 
+def test_uff_nodes_from_dataset_15_read_as_from_2411(vehicle, tmp_path):
+    """Older exports give the nodes as dataset 15: the same set as with 2411 (both written by
+    pyuff, the modes' datasets 55 identical)."""
+    import pyuff
+
+    table, _ = fe_mode_set(vehicle, 14, 2, 1, rigid=False)
+    write_mode_uff(table, tmp_path / "a.unv")
+    uff = pyuff.UFF(str(tmp_path / "a.unv"))
+    sets = uff.read_sets()
+    n = table.node_ids.size
+    nodes15 = pyuff.prepare_15(
+        node_nums=table.node_ids.astype(int),
+        def_cs=np.zeros(n, dtype=int),
+        disp_cs=np.zeros(n, dtype=int),
+        color=np.ones(n, dtype=int),
+        x=table.node_xy_m[:, 0],
+        y=table.node_xy_m[:, 1],
+        z=np.zeros(n),
+        return_full_dict=True,
+    )
+    out = pyuff.UFF(str(tmp_path / "b.unv"))
+    out.write_sets(nodes15, mode="overwrite")
+    for ds in sets:
+        if ds["type"] == 55:
+            out.write_sets(ds, mode="add")
+    a, b = load_mode_set(tmp_path / "a.unv"), load_mode_set(tmp_path / "b.unv")
+    assert "    15\n" in (tmp_path / "b.unv").read_text() and b.names == a.names
+    np.testing.assert_array_equal(b.node_ids, a.node_ids)
+    np.testing.assert_allclose(b.node_xy_m, a.node_xy_m, rtol=0, atol=5e-6 * vehicle.L)
+    np.testing.assert_array_equal(b.shapes, a.shapes)
+
+
 # ---------------------------------------------------------------------------- sampled shapes
 def _second_derivative_bound(vehicle, mode_set, k, x0, y0, radius):
     """max over directions of |d^2 w / ds^2| near (x0, y0), from the analytic shapes:
