@@ -357,6 +357,11 @@ class Vehicle:
         Torsion modal inertia / Jcx, dimensionless.
     modes : tuple of FlexibleMode
         The flexible car-body modes available (any order; at most one per kind and order).
+    mode_set : railride.modeset.ModeSet, optional
+        A tabulated mode set (FE or measured shapes at nodes) in place of ``modes`` (which
+        must then be empty): the car body's flexible modes are the set's.
+    equipment : tuple of railride.equipment.Equipment
+        Bodies hung under the floor on mounts (each on the floor, names unique).
     source : str
         Where the values come from (a file path, ``"<code>"``), named in every error message.
     plausibility : bool
@@ -391,6 +396,8 @@ class Vehicle:
     modes: tuple[FlexibleMode, ...] = field(default=())
     source: str = "<code>"
     plausibility: bool = True
+    mode_set: object = None
+    equipment: tuple = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.source, str):
@@ -414,6 +421,13 @@ class Vehicle:
         )
         _check_mode_set(modes, self.source)
         object.__setattr__(self, "modes", modes)
+        self._check_body_extras()
+
+    def _check_body_extras(self) -> None:
+        """A tabulated mode set (instead of analytic modes) and the under-floor equipment."""
+        from .carbody import check_extras
+
+        object.__setattr__(self, "equipment", check_extras(self))
 
     def _check_geometry(self) -> None:
         """Hard geometric limits: what lies on or under the car body must be inside it."""
@@ -585,7 +599,10 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
     overrides : mapping of str to float
         Keys are symbols of :data:`PARAMETER_SPEC` (value in its SI unit, e.g. ``"ks": 1.5e6``
         in N/m) or ``"<kind><order>.<field>"`` for a flexible mode, field ``f_hz`` (Hz) or
-        ``zeta`` (-), e.g. ``"bending1.f_hz": 9.22``.
+        ``zeta`` (-), e.g. ``"bending1.f_hz": 9.22``; ``"<mode>.f_hz|zeta"`` for a mode of a
+        tabulated mode set (``"fe4.f_hz": 9.5``) and ``"<equipment>.<field>"`` for an
+        equipment body, field ``mass_kg`` (kg), ``k_n_m`` (N/m), ``c_ns_m`` (N s/m), ``x_m``
+        or ``y_m`` (m), e.g. ``"transformer.k_n_m": 8e6``.
 
     Returns
     -------
@@ -603,6 +620,13 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
     scalars: dict[str, float] = {}
     modes = {(m.kind, m.order): m for m in vehicle.modes}
     valid = f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}"
+    from .carbody import ExtraOverrides
+
+    extras = ExtraOverrides(vehicle)
+    if extras.modes:
+        valid += f"; '<mode>.f_hz|zeta' for the tabulated modes {extras.modes}"
+    if extras.bodies:
+        valid += f"; '<body>.{'|'.join(extras.BODY_FIELDS)}' for the equipment {extras.bodies}"
     for key, raw in overrides.items():
         name, _, fld = str(key).partition(".")
         kind = name.rstrip("0123456789")
@@ -613,7 +637,8 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
             and not order.startswith("0")
             and fld in ("f_hz", "zeta")
         )
-        if key not in PARAMETER_SPEC and not is_mode:
+        is_extra = key not in PARAMETER_SPEC and not is_mode and extras.takes(name, fld)
+        if key not in PARAMETER_SPEC and not is_mode and not is_extra:
             raise _fail(source, f"override {key!r}", raw, valid)
         try:
             if isinstance(raw, bool):
@@ -624,6 +649,9 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
         if key in PARAMETER_SPEC:
             scalars[key] = value
             continue
+        if is_extra:
+            extras.set(name, fld, value)
+            continue
         mode = modes.get((kind, int(order)))
         if mode is None:
             raise _fail(
@@ -633,7 +661,9 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
                 f"a mode of the vehicle: {sorted(f'{k}{o}' for k, o in modes)}",
             )
         modes[kind, int(order)] = replace(mode, **{fld: value})
-    return replace(vehicle, **scalars, modes=tuple(modes.values()), source=source)
+    return replace(
+        vehicle, **scalars, modes=tuple(modes.values()), **extras.fields(), source=source
+    )
 
 
 def moved_points(
@@ -793,6 +823,7 @@ def load_vehicle(
     *,
     rigid: bool = False,
     plausibility: bool = True,
+    equipment: str | Path | None = None,
 ) -> Vehicle:
     """Read and validate a vehicle parameter table.
 
@@ -802,14 +833,18 @@ def load_vehicle(
         CSV with columns ``symbol, value, unit`` (``description``, ``source`` optional), one
         row per symbol of :data:`PARAMETER_SPEC`; ``unit`` must be the SI unit listed there.
     modes : str or Path, optional
-        Flexible-mode table (:func:`load_modes`). Default: ``<stem>_modes.csv`` beside
-        ``path`` (:func:`default_modes_path`), which must then exist: a missing modes file is
-        an error, never silently a rigid car body.
+        Flexible-mode table (:func:`load_modes`), or a tabulated mode set (UFF ``.unv``/
+        ``.uff``, or the mode-set CSV: :func:`railride.modeset.load_mode_set`), told apart by
+        extension and content. Default: ``<stem>_modes.csv`` beside ``path``
+        (:func:`default_modes_path`), which must then exist: a missing modes file is an
+        error, never silently a rigid car body.
     rigid : bool
         True: a vehicle without flexible modes (a rigid car body), no modes file read.
     plausibility : bool
         False: skip the plausibility ranges (:data:`PARAMETER_SPEC`, :data:`MODE_SPEC`) for
         an unusual study; the hard limits are always checked.
+    equipment : str or Path, optional
+        Under-floor equipment CSV (:func:`railride.equipment.load_equipment`).
 
     Returns
     -------
@@ -864,8 +899,22 @@ def load_vehicle(
                 "file); give the modes file (modes=PATH, CLI --modes PATH), or ask for a rigid "
                 "car body (rigid=True, CLI --rigid)"
             )
+        from .modeset import is_mode_set_file, load_mode_set
+
+        if is_mode_set_file(modes_path):
+            vehicle = Vehicle(**values, source=str(path), plausibility=plausibility)
+            return _with_equipment(replace(vehicle, mode_set=load_mode_set(modes_path)), equipment)
         mode_list = load_modes(modes_path, plausibility)
-    return Vehicle(**values, modes=mode_list, source=str(path), plausibility=plausibility)
+    vehicle = Vehicle(**values, modes=mode_list, source=str(path), plausibility=plausibility)
+    return _with_equipment(vehicle, equipment)
+
+
+def _with_equipment(vehicle: Vehicle, equipment: str | Path | None) -> Vehicle:
+    if equipment is None:
+        return vehicle
+    from .equipment import load_equipment
+
+    return replace(vehicle, equipment=load_equipment(equipment, vehicle))
 
 
 def load_points(path: str | Path, vehicle: Vehicle | None = None) -> dict[str, FloorPoint]:
