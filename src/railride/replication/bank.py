@@ -149,6 +149,10 @@ def component_integrals(
     ii, jj = np.array(ii, dtype=int), np.array(jj, dtype=int)
     res = np.empty((speeds.size, len(slots), n_sc, q.shape[1]))
     cross = np.flatnonzero(ii != jj)  # pairs of two rows (none for a left-right symmetric car)
+    # one set of work arrays for every full block (the last, shorter one allocates its own):
+    # the block's arrays are ~100 MB, and allocating them afresh per block cost page faults
+    g_buf = np.empty((f.size, block, 2 * n_rows))
+    sq_buf, tmp_buf = np.empty((f.size, block, n_rows)), np.empty((f.size, block, n_rows))
     for start in range(0, speeds.size, block):
         v = speeds[start : start + block]
         theta = w[:, None, None] * (tau0[None, None, :] / v[None, :, None])  # (Nf, nv, Nw)
@@ -160,9 +164,11 @@ def component_integrals(
         rhs = (s[..., :, None] * q[None, :, None, :]).reshape(
             v.size, f.size, -1
         )  # (nv, Nf, n_sc Nk)
-        g = np.matmul(cs, rows)  # (Nf, nv, 2 n_rows)
+        full = v.size == block
+        g = np.matmul(cs, rows, out=g_buf if full else None)  # (Nf, nv, 2 n_rows)
         gr, gi = g[..., :n_rows], g[..., n_rows:]
-        sq = gr * gr + gi * gi  # |G|^2 of every row
+        sq = np.multiply(gr, gr, out=sq_buf if full else None)  # |G|^2 of every row
+        sq += np.multiply(gi, gi, out=tmp_buf if full else None)
         two = gr[..., ii[cross]] * gr[..., jj[cross]] + gi[..., ii[cross]] * gi[..., jj[cross]]
         for k in range(v.size):
             diag = (sq[:, k, :].T @ rhs[k]).reshape(n_rows, n_sc, -1)

@@ -27,6 +27,7 @@ __all__ = [
     "claim_error",
     "evaluate_claims",
     "judge",
+    "judge_lanes",
     "load_claims",
     "paper_values",
 ]
@@ -134,6 +135,56 @@ def judge(
     else:
         raise ValueError(f"op = {op!r}: expected rel, abs, le or ge")
     return bool(err <= tol), float(err)
+
+
+def judge_lanes(
+    values: np.ndarray, ref: tuple[float, ...], op: str, tol: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`judge` of many values of one claim at once (one per lane), to the bit.
+
+    Parameters
+    ----------
+    values : ndarray (lanes,) or (lanes, k)
+        Our value(s) in each lane, in the claim's quantity.
+    ref : tuple of float
+        The paper's value(s), in the same unit (:func:`paper_values`).
+    op : {"rel", "abs", "le", "ge"}
+        The comparison.
+    tol : float
+        Tolerance: relative (dimensionless) for ``rel``, else in the quantity's unit.
+
+    Returns
+    -------
+    (ndarray of bool, ndarray of float)
+        Per lane: whether the claim is met, and the error (inf for a missing or non-finite
+        value), as :func:`judge` gives them.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``op``.
+    """
+    v = np.asarray(values, float)
+    v = v[:, None] if v.ndim == 1 else v
+    b = np.asarray(ref, float)
+    if b.size == 1 and op in ("le", "ge"):
+        b = np.repeat(b, v.shape[1])
+    if op not in ("rel", "abs", "le", "ge"):
+        raise ValueError(f"op = {op!r}: expected rel, abs, le or ge")
+    if v.shape[1] != b.size:
+        return np.zeros(v.shape[0], bool), np.full(v.shape[0], math.inf)
+    finite = np.isfinite(v).all(axis=1)
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        if op == "rel":
+            dev = np.abs(v / b - 1.0)
+        elif op == "abs":
+            dev = np.abs(v - b)
+        elif op == "le":
+            dev = v - b
+        else:
+            dev = b - v
+    err = np.where(finite, dev.max(axis=1), math.inf)
+    return finite & (err <= tol), err
 
 
 def _compare(value, paper, op: str, tol: float) -> bool:

@@ -5,6 +5,13 @@ Each ``m_<method>(ctx)`` computes our value of a claimed quantity from a claims 
 the claims table to them. The helpers locate modal peaks in frequency windows around the
 coupled modes (:func:`mode_frequency`) and form the ratios, fractions and rank correlations
 the claims compare.
+
+The measures of :data:`LANES` read only the ride-index sweeps and the speeds; they are written
+for a context whose sweeps have a leading axis of readings (lanes) as well as for one reading
+(:class:`railride.replication.scan.LaneContext`): every reduction is over the last (speed)
+axis, a value is a float for one reading and an array over the lanes for several (``(lanes,)``,
+or ``(lanes, k)`` for a claim of k values), and computed by the same operations in the same
+order either way, so a lane's value is the one reading's to the bit.
 """
 
 from __future__ import annotations
@@ -17,8 +24,47 @@ from ..response import averaging_frequencies
 from .context import COHERENCES, KMH, V_PSD, V_WORST
 
 __all__ = [
+    "LANES",
     "METHODS",
 ]
+
+#: The methods that take a context of several readings at once (module docstring).
+LANES: set[str] = set()
+
+
+def _lanes(fn):
+    LANES.add(fn.__name__[2:])
+    return fn
+
+
+def _out(x):
+    """One value: a float for one reading, an array over the lanes for several."""
+    x = np.asarray(x)
+    return float(x) if x.ndim == 0 else x
+
+
+def _outs(*xs):
+    """Several values: a list of floats for one reading, an array (lanes, k) for several."""
+    if np.ndim(xs[0]) == 0:
+        return [float(x) for x in xs]
+    return np.stack(xs, axis=-1)
+
+
+def _speeds_in(x, mask):
+    """``x`` at the speeds of ``mask`` (the last axis), C-ordered.
+
+    Boolean indexing of the last axis of a 2-D array gives a Fortran-ordered copy, whose rows
+    numpy sums in order instead of pairwise: a lane's mean would then differ in the last bit
+    from the one reading's.
+    """
+    return np.ascontiguousarray(x[..., mask])
+
+
+def _per_lane(fn, *arrays):
+    """``fn`` of one reading's speed arrays, once per lane when they have a lanes axis."""
+    if np.ndim(arrays[0]) == 1:
+        return fn(*arrays)
+    return np.array([fn(*rows) for rows in zip(*arrays)])
 
 
 # ---------------------------------------------------------------------------- helpers
@@ -296,46 +342,62 @@ def m_torsion_modal_uncorrelated_over_partial(ctx):
 
 
 # ---------------------------------------------------------------------------- methods: Sec. 4.3
+@_lanes
 def m_low_speed_max_ratio_ACE(ctx):
     kmh = _kmh(ctx)
     sel = (kmh >= 140) & (kmh <= 230)
-    return float(max(_ratio(ctx, "flexible", "rigid", p)[sel].max() for p in "ACE"))
+    return _out(
+        np.max([_speeds_in(_ratio(ctx, "flexible", "rigid", p), sel).max(-1) for p in "ACE"], 0)
+    )
 
 
+@_lanes
 def m_high_speed_mean_ratio_ACE(ctx):
     sel = _kmh(ctx) > 230
-    return float(min(_ratio(ctx, "flexible", "rigid", p)[sel].mean() for p in "ACE"))
+    return _out(
+        np.min([_speeds_in(_ratio(ctx, "flexible", "rigid", p), sel).mean(-1) for p in "ACE"], 0)
+    )
 
 
+@_lanes
 def m_worst_speed_E_kmh(ctx):
     r = _ratio(ctx, "flexible", "rigid", "E")
-    return float(ctx.speeds_m_s[int(np.argmax(r))] * KMH)
+    return _out(ctx.speeds_m_s[np.argmax(r, axis=-1)] * KMH)
 
 
+@_lanes
 def m_E_ratio_worst(ctx):
-    return float(_ratio(ctx, "flexible", "rigid", "E")[_iv(ctx, V_WORST)])
+    return _out(_ratio(ctx, "flexible", "rigid", "E")[..., _iv(ctx, V_WORST)])
 
 
+@_lanes
 def m_torsion_effect_centre_line(ctx):
-    return float(max(np.max(np.abs(_ratio(ctx, "flexible", "bending_only", p) - 1)) for p in "ACE"))
+    return _out(
+        np.max([np.abs(_ratio(ctx, "flexible", "bending_only", p) - 1).max(-1) for p in "ACE"], 0)
+    )
 
 
+@_lanes
 def m_torsion_at_B_index(ctx):
-    return float(np.max(np.abs(_ratio(ctx, "flexible", "bending_only", "B") - 1.0)))
+    return _out(np.max(np.abs(_ratio(ctx, "flexible", "bending_only", "B") - 1.0), axis=-1))
 
 
+@_lanes
 def m_torsion_index_DF_max(ctx):
-    return [float(_ratio(ctx, "flexible", "bending_only", p).max()) for p in "DF"]
+    return _outs(*(_ratio(ctx, "flexible", "bending_only", p).max(-1) for p in "DF"))
 
 
+@_lanes
 def m_F_rigid_worst(ctx):
-    return float(ctx.sweep("rigid")["F"][_iv(ctx, V_WORST)])
+    return _out(ctx.sweep("rigid")["F"][..., _iv(ctx, V_WORST)])
 
 
+@_lanes
 def m_F_flexible_worst(ctx):
-    return float(ctx.sweep("flexible")["F"][_iv(ctx, V_WORST)])
+    return _out(ctx.sweep("flexible")["F"][..., _iv(ctx, V_WORST)])
 
 
+@_lanes
 def m_F_ratio_worst(ctx):
     return m_F_flexible_worst(ctx) / m_F_rigid_worst(ctx)
 
@@ -344,30 +406,40 @@ def _roll_ratio_F(ctx):
     return _ratio(ctx, "rigid", "rigid_no_roll", "F")
 
 
+@_lanes
 def m_roll_contribution_F_mean(ctx):
-    return float(_roll_ratio_F(ctx).mean())
+    return _out(_roll_ratio_F(ctx).mean(-1))
 
 
+@_lanes
 def m_roll_contribution_F_range(ctx):
     r = _roll_ratio_F(ctx)
-    return [float(r.min()), float(r.max())]
+    return _outs(r.min(-1), r.max(-1))
 
 
+@_lanes
 def m_torsion_index_F_200_290(ctx):
     r = _ratio(ctx, "flexible", "bending_only", "F")
-    return [float(r[_iv(ctx, v / KMH)]) for v in (200.0, 290.0)]
+    return _outs(*(r[..., _iv(ctx, v / KMH)] for v in (200.0, 290.0)))
 
 
-def m_torsion_peak_speeds_F(ctx):
-    r = _ratio(ctx, "flexible", "bending_only", "F")
-    peaks = _kmh(ctx)[_local_maxima(r)]
+def _peaks_near(kmh, r):
+    peaks = kmh[_local_maxima(r)]
     if peaks.size == 0:
         return [float("nan"), float("nan")]
     return [float(peaks[np.argmin(np.abs(peaks - v))]) for v in (200.0, 290.0)]
 
 
+@_lanes
+def m_torsion_peak_speeds_F(ctx):
+    r = _ratio(ctx, "flexible", "bending_only", "F")
+    kmh = _kmh(ctx)
+    return _per_lane(lambda row: _peaks_near(kmh, row), r)
+
+
+@_lanes
 def m_torsion_fraction_F(ctx):
-    return float(np.mean(_ratio(ctx, "flexible", "bending_only", "F") >= 1.05))
+    return _out(np.mean(_ratio(ctx, "flexible", "bending_only", "F") >= 1.05, axis=-1))
 
 
 def _fraction(ctx, body, points, better):
@@ -375,36 +447,45 @@ def _fraction(ctx, body, points, better):
     for p in points:
         c, u, q = (ctx.sweep(body, coh)[p] for coh in COHERENCES)
         ok = better(c, u, q)
-        hits += int(ok.sum())
-        total += ok.size
-    return hits / total
+        hits = hits + ok.sum(axis=-1)
+        total += ok.shape[-1]
+    return _out(hits / total)
 
 
+@_lanes
 def m_correlated_worst_DF(ctx):
     return _fraction(ctx, "flexible", "DF", lambda c, u, q: (c >= q) & (c >= u))
 
 
+@_lanes
 def m_uncorrelated_lowest_DF(ctx):
     return _fraction(ctx, "flexible", "DF", lambda c, u, q: (u <= q) & (u <= c))
 
 
+@_lanes
 def m_rigid_uncorrelated_lowest_DF(ctx):
     return _fraction(ctx, "rigid", "DF", lambda c, u, q: (u <= q) & (u <= c))
 
 
+@_lanes
 def m_rigid_correlated_over_partial_DF(ctx):
-    return float(
-        max(
-            np.max(np.abs(ctx.sweep("rigid", "correlated")[p] / ctx.sweep("rigid")[p] - 1))
-            for p in "DF"
+    return _out(
+        np.max(
+            [
+                np.abs(ctx.sweep("rigid", "correlated")[p] / ctx.sweep("rigid")[p] - 1).max(-1)
+                for p in "DF"
+            ],
+            0,
         )
     )
 
 
+@_lanes
 def m_rigid_coherence_spread_DF(ctx):
-    return float(max(_spread(ctx, "rigid", p).max() for p in "DF") - 1.0)
+    return _out(np.max([_spread(ctx, "rigid", p).max(-1) for p in "DF"], 0) - 1.0)
 
 
+@_lanes
 def m_second_vs_first_bending_index(ctx):
     hits = total = 0
     for p in ctx.points:
@@ -412,9 +493,9 @@ def m_second_vs_first_bending_index(ctx):
         b1 = ctx.sweep("first_bending_only")[p]
         b12 = ctx.sweep("bending_only")[p]
         ok = (b1 - r) > (b12 - b1)
-        hits += int(ok.sum())
-        total += ok.size
-    return hits / total
+        hits = hits + ok.sum(axis=-1)
+        total += ok.shape[-1]
+    return _out(hits / total)
 
 
 # ---------------------------------------------------------------------------- methods: Sec. 5, abstract
@@ -438,21 +519,24 @@ def m_torsion_ms_4_20_DF(ctx):
     return [_band_ms(f, flex[p], 4, 20, w) / _band_ms(f, bend[p], 4, 20, w) for p in "DF"]
 
 
+@_lanes
 def m_sidewall_minus_centre_min(ctx):
-    worst = np.inf
+    worst = []
     for body in ("rigid", "flexible"):
         s = ctx.sweep(body)
         for a, b in (("B", "A"), ("D", "C"), ("F", "E")):
-            worst = min(worst, float((s[a] - s[b]).min()))
-    return worst
+            worst.append((s[a] - s[b]).min(-1))
+    return _out(np.min(worst, 0))
 
 
+@_lanes
 def m_max_ratio_all(ctx):
-    return float(max(_ratio(ctx, "flexible", "rigid", p).max() for p in ctx.points))
+    return _out(np.max([_ratio(ctx, "flexible", "rigid", p).max(-1) for p in ctx.points], 0))
 
 
+@_lanes
 def m_coherence_spread_flexible(ctx):
-    return float(max(_spread(ctx, "flexible", p).max() for p in ctx.points) - 1.0)
+    return _out(np.max([_spread(ctx, "flexible", p).max(-1) for p in ctx.points], 0) - 1.0)
 
 
 def m_torsion_modal_correlated(ctx):
@@ -469,12 +553,13 @@ def m_modal_correlated_over_uncorrelated(ctx):
     return float(min(np.min(cr["zc"] / ur["zc"]), np.min(cf["q_b1"] / uf["q_b1"])))
 
 
+@_lanes
 def m_coherence_spread_wall_minus_centre(ctx):
-    best = 0.0
+    shares = []  # each >= 0: the largest is the old running max from 0.0
     for wall, centre in (("B", "A"), ("D", "C"), ("F", "E")):
         more = _spread(ctx, "flexible", wall) > _spread(ctx, "flexible", centre)
-        best = max(best, float(np.mean(more)))
-    return best
+        shares.append(np.mean(more, axis=-1))
+    return _out(np.max(shares, 0))
 
 
 def m_flexible_over_rigid_9_15(ctx):
@@ -491,32 +576,45 @@ def _rank(x):
     return r
 
 
+def _rank_correlation(x, y) -> float:
+    return float(np.corrcoef(_rank(x), _rank(y))[0, 1])
+
+
+@_lanes
 def m_ratio_speed_rank_correlation(ctx):
     mean = np.mean([_ratio(ctx, "flexible", "rigid", p) for p in ctx.points], axis=0)
-    return float(np.corrcoef(_rank(ctx.speeds_m_s), _rank(mean))[0, 1])
+    v = ctx.speeds_m_s
+    return _per_lane(lambda row: _rank_correlation(v, row), mean)
 
 
+@_lanes
 def m_ratio_speed_rank_correlation_above_140(ctx):
     # the same association over the speeds above 140 km/h (Sec. 4.3's "between 140 and 230
     # km/h" starts there): a declared metric of faster_more_affected (errata R, metrics)
     keep = ctx.speeds_m_s * KMH > 140.0
-    mean = np.mean([_ratio(ctx, "flexible", "rigid", p) for p in ctx.points], axis=0)[keep]
-    return float(np.corrcoef(_rank(ctx.speeds_m_s[keep]), _rank(mean))[0, 1])
+    mean = np.mean([_ratio(ctx, "flexible", "rigid", p) for p in ctx.points], axis=0)
+    mean = _speeds_in(mean, keep)
+    v = ctx.speeds_m_s[keep]
+    return _per_lane(lambda row: _rank_correlation(v, row), mean)
 
 
+@_lanes
 def m_increase_speed_rank_correlation(ctx):
     # "more affected" as the absolute increase flexible - rigid of the index (mean over A-F),
     # the third declared metric of faster_more_affected
     inc = np.mean([ctx.sweep("flexible")[p] - ctx.sweep("rigid")[p] for p in ctx.points], axis=0)
-    return float(np.corrcoef(_rank(ctx.speeds_m_s), _rank(inc))[0, 1])
+    v = ctx.speeds_m_s
+    return _per_lane(lambda row: _rank_correlation(v, row), inc)
 
 
+@_lanes
 def m_correlated_worst_all(ctx):
     return _fraction(ctx, "flexible", tuple(ctx.points), lambda c, u, q: (c >= q) & (c >= u))
 
 
+@_lanes
 def m_centre_first_bending_only(ctx):
-    return float(np.max(np.abs(_ratio(ctx, "flexible", "first_bending_only", "A") - 1.0)))
+    return _out(np.max(np.abs(_ratio(ctx, "flexible", "first_bending_only", "A") - 1.0), axis=-1))
 
 
 METHODS = {name[2:]: fn for name, fn in globals().items() if name.startswith("m_") and callable(fn)}

@@ -97,7 +97,13 @@ def joint_y_scan(
         Tidy: the factor levels (``y_side_m`` empty), ``y_m``, ``id``, ``value``, ``pass``,
         ``error``.
     """
-    from .scan import ReadingContext, _claim_list, _fmt  # the scan's own context and format
+    from .scan import (  # the scan's own contexts and format
+        ReadingContext,
+        _claim_list,
+        _fmt,
+        evaluate_lanes,
+        lane_claims,
+    )
 
     readings = all_readings() if readings is None else list(readings)
     items = [it for it in _claim_list(claims) if it[0] in set(ids)]
@@ -116,20 +122,44 @@ def joint_y_scan(
             cid = r["id"]
             key = (cid, float(r["y_side_m"])) + tuple(r[f] for f in deps[cid] if f != "y_side_m")
             cache[key] = (r["value"], bool(r["pass"]), float(r["error"]))
+    # the claims that read only sweeps: every (combination, y) not taken from the level scan
+    # at once, per speed grid (evaluate_lanes); the others one combination and y at a time
+    lane_items = lane_claims(items)
+    lane_ids = {it[0] for it in lane_items}
+    bases: dict[Reading, ReadingContext] = {}
+    todo: dict[bytes, list[tuple[ReadingContext, list[tuple]]]] = {}
+    for r in combos:
+        levels = r.as_dict()
+        for y in y_values_m:
+            keys = [
+                (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
+                for cid in lane_ids
+            ]
+            keys = [k for k in keys if k not in cache]
+            if keys:
+                if r not in bases:
+                    bases[r] = ReadingContext(bank, r)
+                ctx = bases[r].at_side_wall_y(float(y))
+                todo.setdefault(ctx._speeds.tobytes(), []).append((ctx, keys))
+    for group in todo.values():
+        need = {k[0] for _, keys in group for k in keys}
+        res = evaluate_lanes([c for c, _ in group], [it for it in lane_items if it[0] in need])
+        for j, (_, keys) in enumerate(group):
+            for key in keys:
+                fmt, ok, err, _ = res[key[0]]
+                cache[key] = (fmt[j], bool(ok[j]), float(err[j]))
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
     for r in combos:
         levels = r.as_dict()
-        ctx = None  # one context per combination; set_side_wall_y resets its caches
+        ctx = None  # one context per combination and y
         for y in y_values_m:
-            at_y = False
+            ctx = None
             for cid, fn, ref, op, tol in items:
                 key = (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
                 if key not in cache:
                     if ctx is None:
-                        ctx = ReadingContext(bank, r)
-                    if not at_y:
-                        ctx.set_side_wall_y(float(y))
-                        at_y = True
+                        base = bases.get(r) or bases.setdefault(r, ReadingContext(bank, r))
+                        ctx = base.at_side_wall_y(float(y))
                     value = fn(ctx)
                     ok, err = judge(value, ref, op, tol)
                     cache[key] = (_fmt(value), ok, err)

@@ -10,8 +10,9 @@ classes each claim over all readings, :func:`y_scan` scans the side-wall y conti
 
 from __future__ import annotations
 
+import copy
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -22,9 +23,9 @@ from numpy.typing import ArrayLike
 from .. import track as trk
 from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
-from .claims import judge, load_claims, paper_values
+from .claims import judge, judge_lanes, load_claims, paper_values
 from .context import ClaimContext
-from .measures import METHODS
+from .measures import LANES, METHODS
 from .readings import (
     DEFAULT_READING,
     FACTORS,
@@ -60,6 +61,27 @@ _DEPENDS = {
     "spectrum": ("amplitude", "cross_level"),
     "speeds": ("speed_step_m_s",),
 }
+
+
+class _Lazy(Mapping):
+    """Name -> array, each computed by ``make(position)`` when first read, then kept."""
+
+    def __init__(self, names, make):
+        self._names = list(names)
+        self._index = {n: j for j, n in enumerate(self._names)}
+        self._make = make
+        self._got: dict[str, np.ndarray] = {}
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in self._got:
+            self._got[name] = self._make(self._index[name])
+        return self._got[name]
+
+    def __iter__(self):
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
 
 
 class ReadingContext(ClaimContext):
@@ -98,7 +120,7 @@ class ReadingContext(ClaimContext):
         self._shape, self._av, self._ac = _amplitudes(reading)
         name, variant, band, transform = reading.value("ride_index")
         self._weight = bank.weight_specs.index((name, variant, band))
-        self._transform = np.sqrt if transform == "sqrt" else (lambda x: x)
+        self._sqrt = transform == "sqrt"
         self._cache: dict = {}
         self._y_override: float | None = None
         self.touched: set[str] = set()
@@ -164,36 +186,88 @@ class ReadingContext(ClaimContext):
         self.touched.add("sweep")
         key = ("sweep", body)
         if key not in self._cache:  # every coherence model at once
-            src = "rigid" if body == "rigid_no_roll" else body
-            names, xi, y = self._point_arrays(body)
-            # the y-free part, shared by every reading and side-wall y with the same model,
-            # speeds, points' x, weighting and spectrum scaling
-            qkey = (
-                "q",
-                id(self._vehicle),
-                src,
-                self._weight,
-                self._iv.tobytes(),
-                tuple(xi),
-                self._shape,
-                self._av,
-                self._ac,
-            )
-            q = self.bank._cache.get(qkey)
-            if q is None:
-                comps = self.bank.sweeps(self._vehicle, src)
-                c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
-                mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
-                q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
-                self.bank._cache[qkey] = q
-            ms = self._transform(
-                q[:, :, 0] + 2.0 * y[:, None] * q[:, :, 1] + (y * y)[:, None] * q[:, :, 2]
-            )
+            names, ms = self.sweep_array(body)
             self._cache[key] = {
                 m: {n: ms[:, j, i] for j, n in enumerate(names)}
                 for i, m in enumerate(trk.COHERENCE_MODELS)
             }
         return self._cache[key][coherence]
+
+    def sweep_array(self, body: str) -> tuple[list[str], np.ndarray]:
+        """The ride index of a body at every point and coherence model, not cached here.
+
+        Parameters
+        ----------
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+
+        Returns
+        -------
+        (list of str, ndarray (speed, point, coherence model))
+            The point names and the index (the definition's unit), coherence models in the
+            order of :data:`railride.track.COHERENCE_MODELS`.
+        """
+        names, q, y, sqrt = self.sweep_parts(body)
+        ms = q[:, :, 0] + 2.0 * y[:, None] * q[:, :, 1] + (y * y)[:, None] * q[:, :, 2]
+        return names, (np.sqrt(ms) if sqrt else ms)
+
+    def sweep_parts(self, body: str) -> tuple[list[str], np.ndarray, np.ndarray, bool]:
+        """The parts of :meth:`sweep_array`: the index's square is quadratic in the points' y.
+
+        Parameters
+        ----------
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+
+        Returns
+        -------
+        (list of str, ndarray (speed, point, 3, coherence model), ndarray (point,), bool)
+            The point names; the coefficients of 1, 2y and y^2 ((m/s^2)^2, or the
+            definition's squared unit), shared by the readings and side-wall y with the same
+            model, speeds, points' x, weighting and spectrum scaling (one object); the points'
+            y, m; whether the index is the square root of the quadratic.
+        """
+        src = "rigid" if body == "rigid_no_roll" else body
+        names, xi, y = self._point_arrays(body)
+        # the y-free part, shared by every reading and side-wall y with the same model,
+        # speeds, points' x, weighting and spectrum scaling
+        qkey = (
+            "q",
+            id(self._vehicle),
+            src,
+            self._weight,
+            self._iv.tobytes(),
+            tuple(xi),
+            self._shape,
+            self._av,
+            self._ac,
+        )
+        q = self.bank._cache.get(qkey)
+        if q is None:
+            comps = self.bank.sweeps(self._vehicle, src)
+            c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
+            mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
+            q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
+            self.bank._cache[qkey] = q
+        return names, q, y, self._sqrt
+
+    def at_side_wall_y(self, y_m: float) -> ReadingContext:
+        """A copy of this context with the side-wall points at ``|y| = y_m`` (its own caches).
+
+        Parameters
+        ----------
+        y_m : float
+            Lateral position of the side-wall points, m (the sign of each point kept).
+
+        Returns
+        -------
+        ReadingContext
+        """
+        other = copy.copy(self)
+        other._cache = {}
+        other.touched = set()
+        other.set_side_wall_y(y_m)
+        return other
 
     def psd(
         self,
@@ -224,25 +298,39 @@ class ReadingContext(ClaimContext):
             cache[key] = (f, self._spectra(body, coherence, v_m_s, quantity, None))
         return cache[key]
 
-    def _spectra(self, body, coherence, v_m_s, quantity, f_hz) -> dict[str, np.ndarray]:
+    def _spectra(self, body, coherence, v_m_s, quantity, f_hz) -> Mapping[str, np.ndarray]:
         ch = self.bank.channels(self._vehicle, body, v_m_s, f_hz)
         f = self.bank.psd_grid(self._vehicle).f_hz if f_hz is None else np.asarray(f_hz, float)
         k = self._mix(coherence)
         s = self.bank.unit_psds(f, v_m_s) @ k.T  # (Nf, channel)
+        s0, s1 = s[:, 0], s[:, 1]
+        # each point's PSD when a claim first reads it (most read one or two of six)
         if quantity == "vertical":
             names, xi, y = self._point_arrays(body)
-            p = ch["vertical"][:, :, xi]  # (ch, Nf, point, 3)
-            quad = p[..., 0] + 2.0 * y * p[..., 1] + y * y * p[..., 2]  # (ch, Nf, point)
+            p = ch["vertical"]  # (ch, Nf, x, 3)
+
+            def one(j):
+                pj, yj = p[:, :, xi[j]], y[j]
+                quad = pj[..., 0] + 2.0 * yj * pj[..., 1] + yj * yj * pj[..., 2]  # (ch, Nf)
+                return quad[0] * s0 + quad[1] * s1
+
         elif quantity == "roll":
             names, xi, _ = self._point_arrays(body)
-            quad = ch["roll"][:, :, xi]
+
+            def one(j):
+                quad = ch["roll"][:, :, xi[j]]
+                return quad[0] * s0 + quad[1] * s1
+
         elif quantity == "modal":
             names = ch["modal_names"]
-            quad = ch["modal"]
+
+            def one(j):
+                quad = ch["modal"][:, :, j]
+                return quad[0] * s0 + quad[1] * s1
+
         else:
             raise ValueError(f"quantity = {quantity!r}: expected 'vertical', 'roll' or 'modal'")
-        out = quad[0] * s[:, 0, None] + quad[1] * s[:, 1, None]
-        return {n: out[:, j] for j, n in enumerate(names)}
+        return _Lazy(names, one)
 
     def psd_weights(self) -> np.ndarray:
         self.touched.add("psd")
@@ -257,6 +345,150 @@ class ReadingContext(ClaimContext):
     def mode_hz(self, name: str) -> float:
         self.touched.add("psd")
         return self.bank.mode_hz(self._vehicle, name)
+
+
+class LaneContext:
+    """Several readings' claims contexts at once, for the measures of :data:`LANES`.
+
+    The lanes are :class:`ReadingContext` objects on the same speeds (readings, or one reading
+    at several side-wall y). :meth:`sweep` gives each point's ride index as an array (lane,
+    speed): row k is lane k's own :meth:`ReadingContext.sweep`, to the bit. Only what those
+    measures read is served (``sweep``, ``speeds_m_s``, ``points``); anything else raises.
+
+    Parameters
+    ----------
+    lanes : sequence of ReadingContext
+        The readings' contexts, all on the same speeds.
+
+    Raises
+    ------
+    ValueError
+        If ``lanes`` is empty or the lanes' speeds differ.
+    """
+
+    def __init__(self, lanes: Sequence[ReadingContext]):
+        self.lanes = list(lanes)
+        if not self.lanes:
+            raise ValueError("lanes: at least one context is needed")
+        v = self.lanes[0]._speeds
+        if any(c._speeds.shape != v.shape or np.any(c._speeds != v) for c in self.lanes):
+            raise ValueError("lanes: every context needs the same speeds")
+        self._speeds = v
+        self._cache: dict = {}
+        self.touched: set[str] = set()
+
+    @property
+    def speeds_m_s(self) -> np.ndarray:
+        """The lanes' speeds, m/s."""
+        self.touched.add("speeds")
+        return self._speeds
+
+    @property
+    def points(self) -> dict[str, tuple[FloorPoint, ...]]:
+        """Point name -> that point in each lane (the names are every lane's)."""
+        self.touched.add("points")
+        return {n: tuple(c._points[n] for c in self.lanes) for n in self.lanes[0]._points}
+
+    def sweep(self, body: str, coherence: str = "partial") -> dict[str, np.ndarray]:
+        """Ride index at every point, (lane, speed), for one body and coherence model.
+
+        Parameters
+        ----------
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+        coherence : {"correlated", "uncorrelated", "partial"}
+            Rail coherence model.
+
+        Returns
+        -------
+        dict of str to ndarray (lane, speed)
+            Point name -> ride index (the definition's unit).
+        """
+        self.touched.add("sweep")
+        key = ("sweep", body)
+        if key not in self._cache:
+            # lanes that share the coefficients (they differ in y only): one broadcast each,
+            # the same operations per element as ReadingContext.sweep_array
+            groups: dict[tuple, list[int]] = {}
+            parts = [c.sweep_parts(body) for c in self.lanes]
+            names = parts[0][0]
+            for k, (nm, q, _, sqrt) in enumerate(parts):
+                if nm != names:
+                    raise ValueError("lanes: every context needs the same point names")
+                groups.setdefault((id(q), sqrt), []).append(k)
+            q0 = parts[0][1]
+            stack = np.empty((len(parts), q0.shape[0], q0.shape[1], q0.shape[3]))
+            for (_, sqrt), ks in groups.items():
+                q = parts[ks[0]][1]
+                y = np.stack([parts[k][2] for k in ks])[:, None, :, None]  # (lane, 1, point, 1)
+                ms = q[None, :, :, 0] + 2.0 * y * q[None, :, :, 1] + (y * y) * q[None, :, :, 2]
+                stack[ks] = np.sqrt(ms) if sqrt else ms
+            self._cache[key] = {
+                m: {n: np.ascontiguousarray(stack[:, :, j, i]) for j, n in enumerate(names)}
+                for i, m in enumerate(trk.COHERENCE_MODELS)
+            }
+        return self._cache[key][coherence]
+
+    def __getattr__(self, name: str):
+        raise AttributeError(
+            f"LaneContext has no {name!r}: only the measures of LANES (sweeps and speeds) "
+            "take several readings at once"
+        )
+
+
+def lane_claims(items: Sequence[tuple]) -> list[tuple]:
+    """The parsed claims (:func:`_claim_list`) whose measure takes lanes (:data:`LANES`).
+
+    Parameters
+    ----------
+    items : sequence of tuple
+        Parsed claims ``(id, measure, paper values, op, tolerance)``.
+
+    Returns
+    -------
+    list of tuple
+    """
+    return [it for it in items if it[1].__name__[2:] in LANES]
+
+
+def evaluate_lanes(
+    lanes: Sequence[ReadingContext], items: Sequence[tuple], block: int = 512
+) -> dict[str, tuple[list[str], np.ndarray, np.ndarray, tuple[str, ...]]]:
+    """Claims of :data:`LANES` in many contexts at once (:class:`LaneContext`).
+
+    Parameters
+    ----------
+    lanes : sequence of ReadingContext
+        The contexts (each on the same speeds as the others of its block).
+    items : sequence of tuple
+        Parsed claims (:func:`lane_claims`).
+    block : int
+        Lanes per :class:`LaneContext` (memory ~ block x speeds x 6 points x 12 x 8 bytes).
+
+    Returns
+    -------
+    dict
+        Claim id -> (formatted value per lane, pass per lane (bool array), error per lane
+        (float array), the touched parts of the context).
+    """
+    out: dict[str, tuple[list[str], list, list, set]] = {
+        cid: ([], [], [], set()) for cid, *_ in items
+    }
+    for start in range(0, len(lanes), block):
+        ctx = LaneContext(lanes[start : start + block])
+        for cid, fn, ref, op, tol in items:
+            ctx.touched = set()
+            values = np.asarray(fn(ctx))
+            ok, err = judge_lanes(values, ref, op, tol)
+            fmt, oks, errs, touched = out[cid]
+            fmt.extend(_fmt(v) for v in (values.tolist() if values.ndim == 2 else values))
+            oks.append(ok)
+            errs.append(err)
+            touched |= ctx.touched
+    return {
+        cid: (fmt, np.concatenate(oks), np.concatenate(errs), tuple(sorted(t)))
+        for cid, (fmt, oks, errs, t) in out.items()
+    }
 
 
 # ---------------------------------------------------------------------------- the scan
@@ -351,17 +583,44 @@ def scan(
     memo = _Memo() if memo is None else memo
     items = _claim_list(claims)
     role = dict(zip(claims["id"], claims["role"]))
+    order = [it[0] for it in items]
+    contexts = [ReadingContext(bank, r) for r in readings]
+    # the claims that read only sweeps: every reading at once, per speed grid
+    lane_items = lane_claims(items)
+    lanes: dict[str, tuple] = {}
+    by_speeds: dict[bytes, list[int]] = {}
+    for k, c in enumerate(contexts):
+        by_speeds.setdefault(c._speeds.tobytes(), []).append(k)
+    for ks in by_speeds.values():
+        for cid, res in evaluate_lanes([contexts[k] for k in ks], lane_items).items():
+            fmt, ok, err, touched = res
+            deps = tuple(f for f in FACTORS if any(f in _DEPENDS[t] for t in touched))
+            if memo.deps.setdefault(cid, deps) != deps:
+                raise RuntimeError(f"claim {cid}: depends on {deps}, before on {memo.deps[cid]}")
+            got = lanes.setdefault(cid, {})
+            for j, k in enumerate(ks):
+                got[k] = (fmt[j], bool(ok[j]), float(err[j]))
+            memo.evaluations += len(ks)
+    rest = [it for it in items if it[0] not in lanes]
     cols: dict[str, list] = {
         k: [] for k in [*FACTORS, "reading", "id", "role", "value", "pass", "error"]
     }
-    for k, r in enumerate(readings):
-        for row in evaluate_reading(bank, r, items, memo):
+    for k, (r, ctx) in enumerate(zip(readings, contexts)):
+        rows = {row["id"]: row for row in evaluate_reading(bank, r, rest, memo, ctx)}
+        for cid in order:
+            if cid in lanes:
+                value, ok, err = lanes[cid][k]
+            else:
+                row = rows[cid]
+                value, ok, err = row["value"], row["pass"], row["error"]
             for f, lv in zip(FACTORS, r):
                 cols[f].append(lv)
             cols["reading"].append(k)
-            cols["role"].append(role[row["id"]])
-            for c in ("id", "value", "pass", "error"):
-                cols[c].append(row[c])
+            cols["id"].append(cid)
+            cols["role"].append(role[cid])
+            cols["value"].append(value)
+            cols["pass"].append(ok)
+            cols["error"].append(err)
     return pd.DataFrame(cols)
 
 
@@ -469,13 +728,21 @@ def y_scan(
         ):
             once[row["id"]] = row
     moving = [it for it in items if it[0] not in free]
+    base = ReadingContext(bank, reading)
+    ctxs = [base.at_side_wall_y(float(y)) for y in y_values_m]
+    lanes = evaluate_lanes(ctxs, lane_claims(moving))  # sweep claims: every y at once
     recs = []
-    for y in y_values_m:
-        ctx = ReadingContext(bank, reading)
-        ctx.set_side_wall_y(float(y))
-        rows = {r["id"]: r for r in evaluate_reading(bank, reading, moving, None, ctx)}
+    for k, (y, ctx) in enumerate(zip(y_values_m, ctxs)):
+        rest = [it for it in moving if it[0] not in lanes]
+        rows = {r["id"]: r for r in evaluate_reading(bank, reading, rest, None, ctx)}
         for cid, *_ in items:
-            row = once[cid] if cid in free else rows[cid]
+            if cid in free:
+                row = once[cid]
+            elif cid in lanes:
+                fmt, ok, err, _ = lanes[cid]
+                row = {"id": cid, "value": fmt[k], "pass": bool(ok[k]), "error": float(err[k])}
+            else:
+                row = rows[cid]
             recs.append({"y_m": float(y), "role": role[cid], **row})
     return pd.DataFrame(recs)[["y_m", "id", "role", "value", "pass", "error"]]
 

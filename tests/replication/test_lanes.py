@@ -1,0 +1,138 @@
+"""The claims evaluated for many readings at once (railride.replication.scan.LaneContext).
+
+Oracle throughout: the same claim evaluated one reading at a time (ReadingContext, the scan's
+path before the lanes), which must agree to the bit: the scan's CSV, the scores and the classes
+are built from these values, and the lanes are a faster route to the same numbers, not a new
+formulation. Equality is exact (the lanes run the same operations per element in the same
+order), so there is no tolerance to choose.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from railride.replication import bank as B
+from railride.replication import readings as R
+from railride.replication import scan as S
+from railride.replication.claims import judge, judge_lanes, load_claims
+from railride.replication.measures import LANES, METHODS
+
+CLAIMS = load_claims()
+ITEMS = S._claim_list(CLAIMS)
+
+#: Readings that differ in every factor a sweep depends on, over both kinds of index (a mean
+#: square and an r.m.s., i.e. with and without the square root) and two speed grids.
+LANE_READINGS = [
+    R.DEFAULT_READING.replace(direction=d, y_side_m=y, ride_index=i, speed_step_m_s=s)
+    for d in R.FACTORS["direction"]
+    for y in R.FACTORS["y_side_m"]
+    for i in ("wb_en", "ms_4_20")
+    for s in R.FACTORS["speed_step_m_s"]
+]
+
+
+@pytest.fixture(scope="module")
+def bank():
+    return B.Bank.from_files(readings=LANE_READINGS)
+
+
+def _one_by_one(bank, contexts, items):
+    return [
+        {row["id"]: row for row in S.evaluate_reading(bank, ctx.reading, items, None, ctx)}
+        for ctx in contexts
+    ]
+
+
+def test_the_lane_claims_are_the_claims_whose_measure_reads_only_sweeps():
+    lane = S.lane_claims(ITEMS)
+    assert lane, "no claim is evaluated in lanes"
+    assert {it[1].__name__[2:] for it in lane} <= set(LANES)
+    assert all(m in METHODS for m in LANES)
+
+
+def test_lanes_equal_one_reading_at_a_time_to_the_bit(bank):
+    items = S.lane_claims(ITEMS)
+    by_grid: dict[str, list] = {}
+    for r in LANE_READINGS:
+        by_grid.setdefault(r.speed_step_m_s, []).append(S.ReadingContext(bank, r))
+    assert len(by_grid) >= 2
+    for contexts in by_grid.values():
+        # a block smaller than the lanes, so that a block boundary is crossed
+        lanes = S.evaluate_lanes(contexts, items, block=3)
+        fresh = [S.ReadingContext(bank, c.reading) for c in contexts]
+        plain = _one_by_one(bank, fresh, items)
+        for cid, (fmt, ok, err, _) in lanes.items():
+            for k, rows in enumerate(plain):
+                assert fmt[k] == rows[cid]["value"], (cid, k)
+                assert bool(ok[k]) == rows[cid]["pass"], (cid, k)
+                assert float(err[k]) == rows[cid]["error"] or (
+                    math.isinf(err[k]) and math.isinf(rows[cid]["error"])
+                ), (cid, k)
+
+
+def test_side_wall_y_lanes_equal_a_fresh_context_at_that_y(bank):
+    # Oracle: a new ReadingContext moved to y with set_side_wall_y (the y scan before lanes).
+    items = S.lane_claims(ITEMS)
+    reading = LANE_READINGS[0]
+    ys = [0.0, 0.37, 1.1, 1.69]
+    base = S.ReadingContext(bank, reading)
+    lanes = S.evaluate_lanes([base.at_side_wall_y(y) for y in ys], items)
+    for k, y in enumerate(ys):
+        ctx = S.ReadingContext(bank, reading)
+        ctx.set_side_wall_y(y)
+        rows = _one_by_one(bank, [ctx], items)[0]
+        for cid, (fmt, ok, err, _) in lanes.items():
+            assert (fmt[k], bool(ok[k])) == (rows[cid]["value"], rows[cid]["pass"]), (cid, y)
+            assert float(err[k]) == rows[cid]["error"] or math.isinf(err[k]), (cid, y)
+    # the copy did not move the context it was made from
+    assert base.points["B"].y_m == S.ReadingContext(bank, reading).points["B"].y_m
+
+
+def test_the_scan_with_lanes_equals_the_scan_one_reading_at_a_time(bank):
+    readings = LANE_READINGS[:6]
+    got = S.scan(bank, CLAIMS, readings)
+    plain = [row for r in readings for row in S.evaluate_reading(bank, r, CLAIMS)]
+    assert list(got["id"]) == [row["id"] for row in plain]
+    assert list(got["value"]) == [row["value"] for row in plain]
+    assert list(got["pass"]) == [row["pass"] for row in plain]
+    errs = np.array([row["error"] for row in plain])
+    assert np.array_equal(got["error"].to_numpy(), errs)
+
+
+@pytest.mark.parametrize(
+    "values, ref, op, tol",
+    [
+        ([0.70, 0.60, 0.681], (0.681,), "rel", 0.05),
+        ([1.0, -2.0, 3.5], (1.5,), "abs", 0.5),
+        ([0.1, 0.5, 0.9], (0.5,), "le", 0.0),
+        ([0.1, 0.5, 0.9], (0.5,), "ge", 0.0),
+        ([[1.0, 2.0], [3.0, 0.5], [np.nan, 1.0]], (0.9,), "ge", 0.0),  # one threshold, k values
+        ([[200.0, 290.0], [210.0, np.inf]], (200.0, 290.0), "abs", 10.0),
+        ([[1.0, 2.0, 3.0]], (1.0, 2.0), "rel", 0.1),  # a value count the paper does not give
+    ],
+)
+def test_judge_lanes_is_judge_per_lane(values, ref, op, tol):
+    # Oracle: judge (the scalar rule of the claims table) on each lane's value(s).
+    ok, err = judge_lanes(np.array(values, float), ref, op, tol)
+    for k, v in enumerate(values):
+        want = judge(v, ref, op, tol)
+        assert (bool(ok[k]), float(err[k])) == want, (k, v)
+
+
+def test_judge_lanes_refuses_an_unknown_comparison():
+    with pytest.raises(ValueError, match="op = 'eq'"):
+        judge_lanes(np.ones(2), (1.0,), "eq", 0.1)
+
+
+def test_a_lane_context_serves_only_sweeps_and_one_speed_grid(bank):
+    a, b = (S.ReadingContext(bank, r) for r in LANE_READINGS[:2])
+    assert a.reading.speed_step_m_s != b.reading.speed_step_m_s
+    with pytest.raises(ValueError, match="same speeds"):
+        S.LaneContext([a, b])
+    with pytest.raises(ValueError, match="at least one"):
+        S.LaneContext([])
+    with pytest.raises(AttributeError, match="psd"):
+        getattr(S.LaneContext([a]), "psd")  # noqa: B009
