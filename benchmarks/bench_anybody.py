@@ -7,7 +7,9 @@
 2. Sweep cost: the paper car (3 flexible modes) against an FE set of 20 imported modes (14
    bending + 6 torsion) with two equipment bodies; same grid rule (ride_grid: refined at the
    model's poles, panels for the slowest speed), 307 speeds (90:396:1 km/h) x 6 points x 3
-   coherence models; model build + grid + sweep, median of 7.
+   coherence models; model build + grid + sweep, median of 7, wall and CPU time (the CPU time
+   is the figure to trust on a shared machine). The 20-mode set is imported: written as UFF
+   and read back (load_mode_set), as a user's file would be; its reading is timed apart.
 
     .venv/bin/python benchmarks/bench_anybody.py
 """
@@ -33,7 +35,7 @@ from railride.beam import bending_roots
 from railride.equipment import Equipment, mount_for
 from railride.febeam import beam_matrices, fe_mode_set, free_free_modes, torsion_matrices
 from railride.model import build_model
-from railride.modeset import load_mode_set, write_mode_csv
+from railride.modeset import load_mode_set, write_mode_csv, write_mode_uff
 from railride.parameters import with_overrides
 from railride.ride import ride_grid, ride_sweep
 
@@ -49,7 +51,8 @@ def sweep(vehicle, points, spectrum, speeds):
 
 def main() -> None:
     vehicle, points, spectrum, _ = inputs()
-    print(f"# repository state: {git_state()}")
+    load0 = os.getloadavg()
+    print(f"# repository state: {git_state()}; load average before: {load0[0]:.2f} (1 min)")
     r = bending_roots(2)
     f1 = vehicle.modes_of("bending")[0].f_hz
     ref_vehicle = with_overrides(vehicle, {"bending2.f_hz": f1 * (r[1] / r[0]) ** 2})
@@ -90,7 +93,13 @@ def main() -> None:
     # ---- sweep cost
     speeds = np.arange(90.0, 396.5, 1.0) / 3.6
     table, _ = fe_mode_set(vehicle, 56, 14, 6, rigid=False)
-    ms = table.to_mode_set("FE 20 modes")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "fe20.unv"
+        write_mode_uff(table, path)
+        t0 = time.process_time()
+        ms = load_mode_set(path)
+        read_s = time.process_time() - t0
+    assert ms.n_modes == 20
     bodies = (
         Equipment("transformer", 12.25, 0.0, 3000.0, *mount_for(3000.0, 8.5, 0.1)),
         Equipment("tank", 6.0, -0.8, 800.0, *mount_for(800.0, 12.0, 0.05)),
@@ -98,16 +107,26 @@ def main() -> None:
     imported = replace(vehicle, modes=(), mode_set=ms, equipment=bodies)
     rows = []
     for label, veh in (("paper car (3 modes)", vehicle), ("20 FE modes + 2 bodies", imported)):
-        times = []
+        wall, cpu = [], []
         for _ in range(7):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             _, size = sweep(veh, points, spectrum, speeds)
-            times.append(time.perf_counter() - t0)
-        rows.append((label, build_model(veh).n_dof, size, statistics.median(times)))
-    print("\n| car body | DOFs | grid frequencies | sweep (s, median of 7) | ratio |")
-    print("|---|---:|---:|---:|---:|")
-    for label, dofs, size, t in rows:
-        print(f"| {label} | {dofs} | {size} | {t:.3f} | {t / rows[0][3]:.2f} |")
+            wall.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
+        dofs = build_model(veh).n_dof
+        rows.append((label, dofs, size, statistics.median(wall), statistics.median(cpu)))
+    print(
+        "\n| car body | DOFs | grid frequencies | wall s (median of 7) | CPU s (median of 7) "
+        "| ratio (wall) | ratio (CPU) |"
+    )
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for label, dofs, size, t, c in rows:
+        print(
+            f"| {label} | {dofs} | {size} | {t:.3f} | {c:.3f} | {t / rows[0][3]:.2f} "
+            f"| {c / rows[0][4]:.2f} |"
+        )
+    print(f"\nreading the 20-mode UFF file ({ms.node_ids.size} nodes): {read_s:.3f} s CPU")
+    print(f"load average after: {os.getloadavg()[0]:.2f} (1 min)")
 
 
 if __name__ == "__main__":
