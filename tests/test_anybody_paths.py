@@ -90,6 +90,44 @@ def test_every_cli_path_takes_modes_and_equipment(tmp_path, command, capsys):
     assert "6 flexible modes at 145 nodes; dropped 3 rigid-body mode(s)" in err
 
 
+@pytest.mark.parametrize(
+    "command,column",
+    [
+        (["psd", "--points", "A", "--speed-kmh", "300"], "psd_m2_s4_per_hz"),
+        (["map", "--speeds-kmh", "300", "--dx-m", "6.125", "--dy-m", "0.845"], "index"),
+        (["simulate", "--speed-kmh", "300", "--duration-s", "25", "--seed", "1"], "accel_m_s2"),
+        (["sweep", "--points", "A", "--speeds-kmh", "300"], "index"),
+        (["modes"], "f_undamped_hz"),
+    ],
+    ids=["psd", "map", "simulate", "sweep", "modes"],
+)
+def test_every_cli_path_includes_the_equipment(tmp_path, command, column):
+    """The transformer (3 t tuned to the first bending mode) must change each path's numbers:
+    run with and without --equipment, the same modes, seed and grid. A path that dropped the
+    option would give equal files (the sweep's values are checked against the library in
+    test_cli_sweep_matches_the_library)."""
+    frames = []
+    for label, extra in (("bare", []), ("equipped", ["--equipment", str(EQUIP)])):
+        name = "out.csv.gz" if command[0] == "simulate" else "out.csv"
+        out = tmp_path / f"{label}-{name}"
+        args = [command[0], "--vehicle", str(CAR), "--modes", str(UNV), *extra, *command[1:]]
+        if command[0] == "simulate":
+            args += ["--points", "A"]
+        args += ["--csv" if command[0] == "modes" else "--out", str(out)]
+        assert cli.main(args) == 0
+        frames.append(pd.read_csv(out))
+    bare, equipped = frames
+    if command[0] == "modes":  # one more DOF: the body on its mounts is a mode of the car
+        assert len(equipped) == len(bare) + 1
+        return
+    if command[0] == "psd":  # each on its own grid (the poles move): compare the r.m.s.
+        a, b = (np.sqrt(np.trapezoid(t[column], t["f_hz"])) for t in frames)
+    else:
+        a, b = bare[column].to_numpy(), equipped[column].to_numpy()
+    assert np.shape(a) == np.shape(b)
+    assert np.max(np.abs(b - a)) > 1e-3 * np.max(np.abs(a))  # the transformer moves them
+
+
 def test_a_study_takes_a_mode_set_and_equipment(tmp_path, example):
     model, points = example
     sheet = tmp_path / "anybody.yaml"
@@ -118,14 +156,20 @@ def test_a_study_takes_a_mode_set_and_equipment(tmp_path, example):
     np.testing.assert_allclose(got["index"].to_numpy(), ref["index"].to_numpy(), rtol=1e-6)
 
 
-def test_the_explorer_takes_a_mode_set_and_equipment(example):
+@pytest.mark.parametrize(
+    "design",
+    [{"ks": 1.1e6}, {"transformer.k_n_m": 8.0e6, "transformer.c_ns_m": 4.0e4, "mode4.f_hz": 9.5}],
+    ids=["suspension", "mounts-and-mode"],
+)
+def test_the_explorer_takes_a_mode_set_and_equipment(example, design):
     """The explorer's engine on its cached grids against ride_sweep on the design's own grid
-    (the explorer's oracle, tests/test_explore.py: 1e-9; here speeds 25-110 m/s)."""
+    (the explorer's oracle, tests/test_explore.py: 1e-9; here speeds 25-110 m/s), for a
+    suspension change and for a change of the mounts and of a tabulated mode."""
     from railride.explore.engine import SPEEDS_M_S, Explorer
 
     model, points = example
-    result = Explorer(model.vehicle, points).evaluate({"ks": 1.1e6}, points["A"])
-    changed = build_model(with_overrides(model.vehicle, {"ks": 1.1e6}))
+    result = Explorer(model.vehicle, points).evaluate(design, points["A"])
+    changed = build_model(with_overrides(model.vehicle, design))
     assert changed.n_tabulated == 6 and "ze_transformer" in changed.dof_names
     grid = ride_grid(changed, v_min_m_s=float(SPEEDS_M_S.min()))
     ref = ride_sweep(changed, grid, {"A": points["A"]}, track.by_name("fra6"), SPEEDS_M_S)
