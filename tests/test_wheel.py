@@ -135,16 +135,17 @@ def test_wheel_cli_modes_psd_sweep_outside_the_checkout(installed):
     assert sorted(sweep["v_kmh"]) == [270, 300] and (sweep["index"] > 0).all()
 
 
-def test_wheel_sweeps_the_shipped_fe_car_from_uff_and_equipment(installed):
-    """The example FE car body ships (its UFF mode set included) and sweeps from the fresh
-    install; oracle: the same command in the checkout (print precision)."""
+@pytest.mark.parametrize("modes", ["_modes.unv", "_modes.csv"], ids=["uff", "csv"])
+def test_wheel_sweeps_the_shipped_fe_car_from_uff_and_equipment(installed, modes):
+    """The example FE car body ships (its UFF and mode-set CSV files included) and sweeps from
+    the fresh install; oracle: the same command in the checkout (print precision)."""
     from railride import cli
 
     files = {
         key: _railride(installed, "data", f"vehicles/fe_car{suffix}").strip()
         for key, suffix in (
             ("vehicle", ".csv"),
-            ("modes", "_modes.unv"),
+            ("modes", modes),
             ("equipment", "_equipment.csv"),
         )
     }
