@@ -10,6 +10,11 @@
    coherence models; model build + grid + sweep, median of 7, wall and CPU time (the CPU time
    is the figure to trust on a shared machine). The 20-mode set is imported: written as UFF
    and read back (load_mode_set), as a user's file would be; its reading is timed apart.
+3. Interpolation error: the paper car's analytic shapes (Eq. 2 bending, y cos(m pi x / L)
+   torsion) sampled every h along x on five lines in y, imported: the largest shape error at
+   the floor points A-F and the spring seats (relative to each mode's largest nodal value)
+   against the stated bound R^2 / 2 M2, and the ride index at A-F against the analytic
+   model's (200, 300 km/h, Table 1 spectrum, partial coherence).
 
     .venv/bin/python benchmarks/bench_anybody.py
 """
@@ -31,11 +36,16 @@ import numpy as np
 from _setup import git_state, inputs
 
 from railride import track
-from railride.beam import bending_roots
+from railride.beam import bending_roots, bending_shape, torsion_shape
 from railride.equipment import Equipment, mount_for
 from railride.febeam import beam_matrices, fe_mode_set, free_free_modes, torsion_matrices
 from railride.model import build_model
-from railride.modeset import load_mode_set, write_mode_csv, write_mode_uff
+from railride.modeset import (
+    load_mode_set,
+    sample_beam_modes,
+    write_mode_csv,
+    write_mode_uff,
+)
 from railride.parameters import with_overrides
 from railride.ride import ride_grid, ride_sweep
 
@@ -47,6 +57,64 @@ def sweep(vehicle, points, spectrum, speeds):
     model = build_model(vehicle)
     grid = ride_grid(model, v_min_m_s=speeds.min())
     return ride_sweep(model, grid, points, spectrum, speeds, track.COHERENCE_MODELS), grid.size
+
+
+def _exact_and_m2(vehicle, name, x, y, radius):
+    """The analytic shape of mode ``name`` (b<n> or t<m>) at (x, y) and a bound on its second
+    directional derivative within ``radius`` of it (bending X_n'' by central differences on a
+    fine grid; torsion y T'' and T', the Hessian [[y T'', T'], [T', 0]])."""
+    order, L = int(name[1:]), vehicle.L
+    if name.startswith("b"):
+        xs = np.linspace(max(0.0, x - radius), min(L, x + radius), 401)
+        h = 1e-3
+        d2 = (
+            bending_shape(order, xs + h, L)
+            - 2 * bending_shape(order, xs, L)
+            + bending_shape(order, xs - h, L)
+        ) / h**2
+        return float(bending_shape(order, x, L)), float(np.max(np.abs(d2)))
+    k = order * np.pi / L
+    return float(y * torsion_shape(order, x, L)), float((abs(y) + radius) * k**2 + k)
+
+
+def interpolation_table(vehicle, points) -> None:
+    """Section 3: shape and index errors of the sampled analytic set against h."""
+    speeds = np.array([200.0, 300.0]) / 3.6
+    spectrum = track.by_name("paper_table1")
+    ref = sweep_one(vehicle, points, spectrum, speeds)
+    targets = [(p.x_m, p.y_m) for p in points.values()]
+    targets += [(xb, s * vehicle.bs) for xb in vehicle.bogie_x for s in (1, -1)]
+    print(
+        "\n| nodes x lines | hx (m) | hy (m) | shape error max (rel.) | bound R^2/2 M2 max "
+        "(rel.) | index A-F max rel. error | 2 x bound |"
+    )
+    print("|---:|---:|---:|---:|---:|---:|---:|")
+    # the issue's grid (0.5 m, five lines), then both spacings halved together from ~1 m
+    for n, lines in ((49, 5), (25, 5), (51, 9), (101, 17), (201, 33)):
+        y = np.linspace(-vehicle.width / 2, vehicle.width / 2, lines)
+        ms = sample_beam_modes(vehicle, np.linspace(0, vehicle.L, n + 1), y)
+        amp = np.abs(ms.shapes).max(axis=1)
+        err = bound = 0.0
+        for xp, yp in targets:
+            got, r = ms.shape_at(xp, yp), ms.cell_radius(xp, yp)
+            for k, name in enumerate(ms.names):
+                exact, m2 = _exact_and_m2(vehicle, name, xp, yp, 2 * r)
+                err = max(err, abs(got[k] - exact) / amp[k])
+                bound = max(bound, r**2 / 2 * m2 / amp[k])
+        got = sweep_one(replace(vehicle, modes=(), mode_set=ms), points, spectrum, speeds)
+        e_index = float(np.max(np.abs(got / ref - 1)))
+        print(
+            f"| {n + 1} x {lines} | {vehicle.L / n:.4g} | {y[1] - y[0]:.4g} | {err:.2e} "
+            f"| {bound:.2e} | {e_index:.2e} "
+            f"| {2 * bound:.2e} |"
+        )
+
+
+def sweep_one(vehicle, points, spectrum, speeds) -> np.ndarray:
+    """The partial-coherence index at ``points`` (m/s^2), speed-major."""
+    model = build_model(vehicle)
+    grid = ride_grid(model, v_min_m_s=speeds.min())
+    return ride_sweep(model, grid, points, spectrum, speeds, "partial")["index"].to_numpy()
 
 
 def main() -> None:
@@ -125,6 +193,7 @@ def main() -> None:
             f"| {label} | {dofs} | {size} | {t:.3f} | {c:.3f} | {t / rows[0][3]:.2f} "
             f"| {c / rows[0][4]:.2f} |"
         )
+    interpolation_table(vehicle, points)
     print(f"\nreading the 20-mode UFF file ({ms.node_ids.size} nodes): {read_s:.3f} s CPU")
     print(f"load average after: {os.getloadavg()[0]:.2f} (1 min)")
 

@@ -285,3 +285,30 @@ def test_the_explorer_page_has_sliders_for_the_set_and_the_mounts(example):
         ref.index("flexible", app.coherence),
         rtol=1e-9,
     )
+
+
+def test_the_bending_chart_of_the_paper_car_carries_its_equipment(tmp_path):
+    """``chart --parameter bending1.f_hz`` of the analytic car body with --equipment: each
+    row's index (flexible) and index_rigid against ride_sweep on the model built with that
+    frequency and the transformer (print precision, 8 digits); the transformer must matter."""
+    paper = DATA / "vehicles" / "shinkansen100.csv"
+    out = tmp_path / "chart.csv"
+    args = ["chart", "--vehicle", str(paper), "--equipment", str(EQUIP), "--points", "A"]
+    args += ["--speeds-kmh", "300", "--values", "9,10", "--coherence", "partial"]
+    assert cli.main([*args, "--out", str(out)]) == 0
+    chart = pd.read_csv(out)
+    v = load_vehicle(paper, equipment=EQUIP)
+    point = {"A": load_points(DATA / "vehicles" / "shinkansen100_points.csv", v)["A"]}
+    speeds = np.array([300.0]) / 3.6
+
+    def index(model):
+        grid = ride_grid(model, v_min_m_s=speeds.min())
+        return ride_sweep(model, grid, point, track.by_name("fra6"), speeds, "partial")["index"]
+
+    rigid = float(index(build_model(v, 0, 0)).iloc[0])
+    for _, row in chart.iterrows():
+        flex = float(index(build_model(with_overrides(v, {"bending1.f_hz": row["value"]}))).iloc[0])
+        assert row["index"] == pytest.approx(flex, rel=1e-7)
+        assert row["index_rigid"] == pytest.approx(rigid, rel=1e-7)
+    bare = float(index(build_model(load_vehicle(paper), 0, 0)).iloc[0])
+    assert abs(rigid / bare - 1) > 0.01
