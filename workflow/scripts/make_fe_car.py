@@ -2,8 +2,11 @@
 
     .venv/bin/python workflow/scripts/make_fe_car.py
 
-Not a workflow rule: it makes input data, once, deterministically (rerunning it rewrites the
-same bytes). What it writes, and why:
+Not a workflow rule: it makes input data, once, deterministically on one machine (rerunning
+it there rewrites the same bytes). Another CPU can change the bytes, not the car: the BLAS
+kernels it picks move the flexible modes' last digits (~1e-10 relative), and bounce and pitch
+share the eigenvalue 0, so the solver may return another basis of that pair (rigid-body
+modes, dropped on reading). What it writes, and why:
 
 * ``fe_car.csv``, ``fe_car_points.csv``: the series-100 car's parameters and floor points
   (copies; the rigid-body mass and inertias stay the vehicle file's).
