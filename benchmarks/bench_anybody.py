@@ -7,14 +7,16 @@
 2. Sweep cost: the paper car (3 flexible modes) against an FE set of 20 imported modes (14
    bending + 6 torsion) with two equipment bodies; same grid rule (ride_grid: refined at the
    model's poles, panels for the slowest speed), 307 speeds (90:396:1 km/h) x 6 points x 3
-   coherence models; model build + grid + sweep, median of 7, wall and CPU time (the CPU time
-   is the figure to trust on a shared machine). The 20-mode set is imported: written as UFF
-   and read back (load_mode_set), as a user's file would be; its reading is timed apart.
+   coherence models; model build + grid + sweep, median of 15 runs interleaved between the
+   two cars after a warm-up run of each, wall and CPU time (CPU time is the figure to trust
+   on a shared machine). The 20-mode set is imported: written as UFF and read back
+   (load_mode_set), as a user's file would be; its reading is timed apart.
 3. Interpolation error: the paper car's analytic shapes (Eq. 2 bending, y cos(m pi x / L)
-   torsion) sampled every h along x on five lines in y, imported: the largest shape error at
-   the floor points A-F and the spring seats (relative to each mode's largest nodal value)
-   against the stated bound R^2 / 2 M2, and the ride index at A-F against the analytic
-   model's (200, 300 km/h, Table 1 spectrum, partial coherence).
+   torsion) sampled on a node grid (the issue's 0.5 m x five lines, then both spacings
+   halved together), imported: the largest shape error at the floor points A-F and the
+   spring seats (relative to each mode's largest nodal value) against the stated bound
+   R^2 / 2 M2, and the ride index at A-F against the analytic model's (200, 300 km/h,
+   Table 1 spectrum, partial coherence).
 
     .venv/bin/python benchmarks/bench_anybody.py
 """
@@ -51,6 +53,10 @@ from railride.ride import ride_grid, ride_sweep
 
 if hasattr(os, "sched_setaffinity"):
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+
+
+#: Timed runs of each sweep (after one warm-up run each).
+REPEATS = 15
 
 
 def sweep(vehicle, points, spectrum, speeds):
@@ -173,25 +179,29 @@ def main() -> None:
         Equipment("tank", 6.0, -0.8, 800.0, *mount_for(800.0, 12.0, 0.05)),
     )
     imported = replace(vehicle, modes=(), mode_set=ms, equipment=bodies)
-    rows = []
-    for label, veh in (("paper car (3 modes)", vehicle), ("20 FE modes + 2 bodies", imported)):
-        wall, cpu = [], []
-        for _ in range(7):
+    cars = (("paper car (3 modes)", vehicle), ("20 FE modes + 2 bodies", imported))
+    wall = {label: [] for label, _ in cars}
+    cpu = {label: [] for label, _ in cars}
+    sizes = {}
+    for rep in range(REPEATS + 1):  # interleaved, so a change of load hits both; first: warm-up
+        for label, veh in cars:
             t0, c0 = time.perf_counter(), time.process_time()
-            _, size = sweep(veh, points, spectrum, speeds)
-            wall.append(time.perf_counter() - t0)
-            cpu.append(time.process_time() - c0)
-        dofs = build_model(veh).n_dof
-        rows.append((label, dofs, size, statistics.median(wall), statistics.median(cpu)))
+            _, sizes[label] = sweep(veh, points, spectrum, speeds)
+            if rep:
+                wall[label].append(time.perf_counter() - t0)
+                cpu[label].append(time.process_time() - c0)
     print(
-        "\n| car body | DOFs | grid frequencies | wall s (median of 7) | CPU s (median of 7) "
-        "| ratio (wall) | ratio (CPU) |"
+        f"\n| car body | DOFs | grid frequencies | wall s (median of {REPEATS}) | CPU s (median "
+        f"of {REPEATS}) | ratio (wall) | ratio (CPU) | CPU ratio of the minima |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|")
-    for label, dofs, size, t, c in rows:
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    base = cars[0][0]
+    for label, veh in cars:
+        t, c = statistics.median(wall[label]), statistics.median(cpu[label])
         print(
-            f"| {label} | {dofs} | {size} | {t:.3f} | {c:.3f} | {t / rows[0][3]:.2f} "
-            f"| {c / rows[0][4]:.2f} |"
+            f"| {label} | {build_model(veh).n_dof} | {sizes[label]} | {t:.3f} | {c:.3f} "
+            f"| {t / statistics.median(wall[base]):.2f} | {c / statistics.median(cpu[base]):.2f} "
+            f"| {min(cpu[label]) / min(cpu[base]):.2f} |"
         )
     interpolation_table(vehicle, points)
     print(f"\nreading the 20-mode UFF file ({ms.node_ids.size} nodes): {read_s:.3f} s CPU")
