@@ -274,3 +274,22 @@ def test_sizes_are_refused_up_front(tmp_path, good, vehicle):
     z = np.linspace(0.01, 0.3, MAX_RIDE_CELLS // 101 + 1)
     with pytest.raises(ValueError, match=r"101 x 20 = 2020 cells: expected at most 2000"):
         ride_tuning_chart(v, "box", {}, track.by_name("fra6"), [80.0], f, z)
+
+
+def test_equipment_outside_the_node_cloud_is_refused(tmp_path, vehicle):
+    """A mount on the floor (|y| <= width / 2) but beyond the nodes (|y| <= 1.2 m): refused by
+    the model assembly with the equipment file and body named, not extrapolated."""
+    from dataclasses import replace
+
+    from railride.model import build_model
+
+    ms = sample_beam_modes(vehicle, np.linspace(0, vehicle.L, 30), [-1.2, 0.0, 1.2])
+    p = tmp_path / "eq.csv"
+    p.write_text(EQ_GOOD.replace("12.25,0,", "12.25,1.5,"))
+    bodies = load_equipment(p, vehicle)  # on the floor: the file itself is valid
+    v = replace(vehicle, modes=(), mode_set=ms, equipment=bodies)
+    with pytest.raises(
+        ParameterError,
+        match=r"eq.csv: row 2: equipment 'transformer' \(x = 12.25, y = 1.5 m\) lies outside",
+    ):
+        build_model(v)
