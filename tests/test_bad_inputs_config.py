@@ -20,6 +20,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 from _config_check import ConfigError, check_config
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 VEHICLES = ROOT / "data" / "vehicles"
 
@@ -120,7 +124,7 @@ def test_snakemake_stops_before_any_job(tmp_path):
         cwd=tree,
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=HANG_GUARD_S,
         check=False,
     )
     out = proc.stdout + proc.stderr

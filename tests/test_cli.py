@@ -306,7 +306,7 @@ def test_atomic_write_leaves_special_files_alone(tmp_path):
     reader = threading.Thread(target=lambda: got.append(fifo.read_text()))
     reader.start()
     write_csv_atomic(pd.DataFrame({"a": [1.5]}), fifo)
-    reader.join(timeout=10)
+    reader.join(timeout=600)  # a hang guard only (the write takes ms)
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)
     assert got == ["a\n1.5\n"]
 

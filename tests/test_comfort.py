@@ -358,7 +358,8 @@ def test_nmv_time_vs_psd_gaussian():
     a car-body-like PSD; the library's PSD estimate uses k95 = sqrt(chi2_0.95(nu)/nu),
     nu = 2 B_e T.  Tolerance, term by term, each computed here:
     * sampling: se = sqrt(0.05*0.95/n)/p(r95) of an empirical 95th percentile of n = 359
-      block values, p the density of the block rms; 3 se;
+      block values, p the density of the block rms; z se with z = 4.22: P(|normal| > z)
+      = 2.5e-5 per weighting, a false failure for a random seed below 5e-5 for the two;
     * the estimator's own approximation: its k95 against the 95th percentile of the block
       mean square from its exact first three cumulants (_block_ms_distribution; what remains,
       from the 4th cumulant on, is orders below the sampling term);
@@ -395,7 +396,7 @@ def test_nmv_time_vs_psd_gaussian():
         model = abs(est / r95 - 1.0) * est / a
         hd = _digital_gain(name, f[band], fs, "en12299")
         digital = np.max(np.abs(hd / np.sqrt(w2[band]) - 1))
-        tol = 3 * se + model + digital * est / a
+        tol = stats.norm.isf(5e-5 / 4) * se + model + digital * est / a  # z = 4.22
         assert p95_time / a == pytest.approx(est / a, abs=tol)
         assert abs(p95_time / a - 1.0) > tol  # the k95 = 1 shortcut is rejected
         rel = max(rel, tol / (est / a))

@@ -19,6 +19,10 @@ import pandas as pd
 import pytest
 import yaml
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 ROOT = Path(__file__).resolve().parents[1]
 
 TINY_SENSITIVITY = """
@@ -51,7 +55,9 @@ scenarios:
 """
 
 
-def _snakemake(tree: Path, *args: str, timeout: float = 180) -> subprocess.CompletedProcess:
+def _snakemake(
+    tree: Path, *args: str, timeout: float = HANG_GUARD_S
+) -> subprocess.CompletedProcess:
     # targets first: --configfile takes every following word
     cmd = [
         sys.executable,

@@ -176,7 +176,7 @@ def page(tmp_path_factory):
     with ExplorerServer(VEHICLE_CSV) as server, sync_playwright() as pw:
         browser = launch_chromium(pw, executable)
         pg = browser.new_page(viewport={"width": 1180, "height": 1000}, accept_downloads=True)
-        pg.set_default_timeout(60_000)
+        pg.set_default_timeout(600_000)  # a hang guard only: actions take ~1 s quiet
         pg.goto(server.url)
         pg.wait_for_function(JS_READY)
         yield pg

@@ -72,17 +72,37 @@ def test_worst_point_equals_brute_force_on_a_finer_grid(flexible, grid, fr):
         assert w["index"] == pytest.approx(at, rel=1e-9)
 
 
-def test_worst_point_located_to_0p1_m(flexible, grid, fr):
+@pytest.mark.parametrize("coherence", ["partial", "correlated"])
+def test_worst_point_located_to_0p1_m(flexible, grid, fr, coherence):
+    """Located to 0.1 m where the location is defined, and no claim where it is not.
+
+    x: against a local brute force at 0.02 m (the index's slope along x near the worst point,
+    ~1e-3 relative per 0.01 m, is twelve orders above round-off, so the argmax is decided by
+    physics). y: with partially coherent rails the index is convex in y and the worst point
+    lies on a side wall (module docstring); with correlated rails no roll or torsion is
+    excited, the index is flat in y (to ~5e-13 relative, round-off), so WHERE its maximum lies
+    across the floor is decided by round-off and differs between CPUs and BLAS builds. That
+    case asserts the physical property instead: every y at the worst x has the worst index
+    (rtol 1e-9: a roll coupling would spread it by >1e-3).
+    """
     worst = worst_point(fr, HALF, coarse_m=0.5, tol_m=0.01)
     for iv, v in enumerate(SPEEDS):
-        w = worst[(worst["coherence"] == "correlated") & np.isclose(worst["v_m_s"], v)].iloc[0]
-        xs = np.clip(np.linspace(w["x_m"] - 0.3, w["x_m"] + 0.3, 31), 0, flexible.vehicle.L)
-        ys = np.clip(np.linspace(w["y_m"] - 0.3, w["y_m"] + 0.3, 31), -HALF, HALF)
-        gx, gy = np.meshgrid(np.unique(xs), np.unique(ys), indexing="ij")
-        local = _direct(flexible, grid, list(zip(gx.ravel(), gy.ravel())), "correlated")[iv]
-        k = int(np.argmax(local))
-        assert np.hypot(w["x_m"] - gx.ravel()[k], w["y_m"] - gy.ravel()[k]) <= 0.1
-        assert w["index"] >= local[k] * (1 - 1e-12)
+        w = worst[(worst["coherence"] == coherence) & np.isclose(worst["v_m_s"], v)].iloc[0]
+        xs = np.unique(
+            np.clip(np.linspace(w["x_m"] - 0.3, w["x_m"] + 0.3, 31), 0, flexible.vehicle.L)
+        )
+        ys = np.linspace(-HALF, HALF, 5)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        local = _direct(flexible, grid, list(zip(gx.ravel(), gy.ravel())), coherence)[iv]
+        local = local.reshape(gx.shape)
+        k = int(np.argmax(local.max(axis=1)))
+        assert abs(w["x_m"] - xs[k]) <= 0.1
+        assert w["index"] >= local.max() * (1 - 1e-12)
+        if coherence == "partial":
+            assert abs(abs(w["y_m"]) - HALF) <= 0.1  # on a side wall
+        else:
+            across = fr.index(np.full(ys.size, w["x_m"]), ys)[coherence][iv]
+            np.testing.assert_allclose(across, w["index"], rtol=1e-9)
 
 
 def test_floor_map_frame(fr):

@@ -20,6 +20,10 @@ import pytest
 
 from railride import io
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 WRITER = textwrap.dedent(
     """
     import sys, time
@@ -133,7 +137,7 @@ def test_snakemake_job_killed_mid_write(tmp_path):
     (tree / "writer.py").write_text(JOB)
     proc = _snakemake(tree, start_new_session=True)
     try:
-        deadline = time.time() + 60
+        deadline = time.time() + HANG_GUARD_S
         while not (tree / "started").exists():
             assert proc.poll() is None and time.time() < deadline, proc.stdout.read()
             time.sleep(0.05)
@@ -148,13 +152,62 @@ def test_snakemake_job_killed_mid_write(tmp_path):
     for lock in (tree / ".snakemake" / "locks").iterdir():  # what `snakemake --unlock` does
         lock.unlink()
     rerun = _snakemake(tree)  # data.csv is complete, but written by a killed job:
-    log = rerun.communicate(timeout=120)[0]
+    log = rerun.communicate(timeout=HANG_GUARD_S)[0]
     assert rerun.returncode != 0 and "IncompleteFilesException" in log, log[-2000:]
     assert "out/data.csv" in log  # ... so Snakemake does not trust it
     rerun = _snakemake(tree, "--rerun-incomplete")
-    log = rerun.communicate(timeout=120)[0]
+    log = rerun.communicate(timeout=HANG_GUARD_S)[0]
     assert rerun.returncode == 0, log[-2000:]
     assert "rule slow" in log  # the job ran again
     assert (out / "fig.pdf").read_text() == "%PDF-half and the rest\n"
     assert (out / "data.csv").read_text() == "a,b\n1,2\n"
     assert _temporaries(out) == []  # the killed job's temporary file is gone
+
+
+def test_a_zombie_writer_counts_as_ended(tmp_path):
+    """Oracle: the kernel's process state. A writer that has exited but was not reaped (its
+    parent died with it, and the container's init does not reap) still answers kill(pid, 0);
+    its temporary file must be removed all the same."""
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])  # never waited for: a zombie
+    try:
+        stat = Path(f"/proc/{proc.pid}/stat")
+        if not stat.exists():
+            pytest.skip("no /proc: process states cannot be read on this system")
+        deadline = time.time() + 300  # hang guard only (exits in ~0.1 s)
+        while stat.read_bytes().rsplit(b")", 1)[1].split()[0] != b"Z":
+            assert time.time() < deadline
+            time.sleep(0.02)
+        os.kill(proc.pid, 0)  # the zombie still "exists" for kill(2)
+        assert not io._alive(proc.pid)
+        assert io._alive(os.getppid())  # a running process is alive (the test runner's parent)
+        target = tmp_path / "fig04.csv"
+        dead = tmp_path / f".fig04.csv.{io._host()}-{proc.pid}.0123abcd.tmp"
+        dead.write_text("half")
+        io.write_text("a\n", target)
+        assert _temporaries(tmp_path) == []
+    finally:
+        proc.wait()
+
+
+def test_write_atomic_syncs_before_the_rename(tmp_path, monkeypatch):
+    """Oracle: the order of system calls. Power-cut safety needs the data on the device
+    before the rename makes it visible, and the folder synced after it."""
+    events = []
+    real_fsync, real_replace = os.fsync, os.replace
+
+    def fsync(fd):
+        events.append(("fsync", os.readlink(f"/proc/self/fd/{fd}")))
+        real_fsync(fd)
+
+    def replace(src, dst):
+        events.append(("replace", str(src)))
+        real_replace(src, dst)
+
+    monkeypatch.setattr(io.os, "fsync", fsync)
+    monkeypatch.setattr(io.os, "replace", replace)
+    target = tmp_path / "t.csv"
+    io.write_text("x\n", target)
+    kinds = [k for k, _ in events]
+    assert kinds == ["fsync", "replace", "fsync"]
+    assert events[0][1] == events[1][1]  # the temporary file itself was synced
+    assert Path(events[2][1]) == tmp_path.resolve()

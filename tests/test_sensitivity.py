@@ -14,12 +14,14 @@ import jsonschema
 import numpy as np
 import pytest
 import yaml
+from scipy import stats
 
 from railride import track
 from railride.parameters import with_overrides
 from railride.sensitivity import (
     ISHIGAMI,
     ParameterRange,
+    _saltelli_2010,
     design,
     indices,
     ishigami,
@@ -35,17 +37,36 @@ PI = np.pi
 
 
 def test_ishigami_matches_closed_form():
+    # Each of the six estimates within z = 4.46 bootstrap standard errors (se from the seeded
+    # 95 % BCa interval, half-width / 1.96) of its closed form: a false failure for a random
+    # design and bootstrap seed of at most 6 x P(|normal| > 4.46) = 5e-5. Conservative: the
+    # scrambled Sobol design's errors are ~5x smaller than the i.i.d. bootstrap's se (60 seeds:
+    # sd of (estimate - true) / se = 0.25, max 1.3).
     ranges = [ParameterRange(f"x{i}", -PI, PI) for i in range(3)]
     table = design(ranges, 2048, seed=11)
     values = ishigami(table[["x0", "x1", "x2"]].to_numpy().T)
-    out = indices(table, values, ["x0", "x1", "x2"], confidence=0.999, n_resamples=400)
+    out = indices(table, values, ["x0", "x1", "x2"], confidence=0.95, n_resamples=400, seed=3)
+    z = stats.norm.isf(5e-5 / 12)
     for i, row in out.iterrows():
         for key, name in (("S1", "first"), ("ST", "total")):
-            true = ISHIGAMI[key][i]
+            true, est = ISHIGAMI[key][i], row[f"{name}_order"]
             low, high = row[f"{name}_low"], row[f"{name}_high"]
-            assert low <= true <= high, (row["parameter"], key, low, true, high)
-            assert high - low < 0.25  # informative (the total index of x1 is the widest)
+            se = (high - low) / (2 * 1.96)
+            assert low <= est <= high
+            assert abs(est - true) <= z * se, (row["parameter"], key, low, true, high)
+            assert high - low < 0.16  # informative (the total index of x1 is the widest)
     assert abs(out["first_order"].sum() - sum(ISHIGAMI["S1"])) < 0.05
+
+
+def test_bootstrap_intervals_are_seeded():
+    # scipy's SobolResult.bootstrap is unseeded; railride's intervals follow the seed only
+    ranges = [ParameterRange(f"x{i}", -PI, PI) for i in range(3)]
+    table = design(ranges, 64, seed=1)
+    values = ishigami(table[["x0", "x1", "x2"]].to_numpy().T)
+    runs = [indices(table, values, ["x0", "x1", "x2"], n_resamples=99, seed=k) for k in (4, 4, 5)]
+    assert runs[0].equals(runs[1])
+    assert not runs[0]["first_low"].equals(runs[2]["first_low"])
+    assert runs[0]["first_order"].equals(runs[2]["first_order"])  # the estimate has no draw
 
 
 def test_design_structure():
@@ -98,9 +119,20 @@ def test_model_first_order_sum_at_most_one(vehicle, points):
     f = values.reshape(len(names) + 2, n)
     res = sobol_indices(func={"f_A": f[0][None], "f_B": f[1][None], "f_AB": f[2:, None]}, n=n)
     np.testing.assert_allclose(out["first_order"], np.ravel(res.first_order), rtol=1e-12)
-    dist = res.bootstrap(n_resamples=400).first_order.bootstrap_distribution
-    sums = np.asarray(dist).reshape(len(names), -1).sum(axis=0)
-    assert np.quantile(sums, 0.025) <= 1.0
+    # the bootstrap's estimator is scipy's (Saltelli et al. 2010), first and total order
+    mine = _saltelli_2010(f[0][None], f[1][None], f[2:, None])
+    np.testing.assert_allclose(np.ravel(mine[0]), np.ravel(res.first_order), rtol=1e-12)
+    np.testing.assert_allclose(np.ravel(mine[1]), np.ravel(res.total_order), rtol=1e-12)
+    # the sum of the first-order indices is at most 1; its estimate may exceed 1 by sampling
+    # error only: estimate - z se <= 1 with z = 3.89 (a seeded bootstrap of the samples, 400
+    # resamples): a false failure for a random seed P(normal > 3.89) = 5e-5 even where the
+    # true sum is exactly 1 (an additive model)
+    rng = np.random.default_rng(17)
+    sums = [
+        np.sum(_saltelli_2010(f[0][None, k], f[1][None, k], f[2:, None][..., k])[0])
+        for k in rng.integers(0, n, size=(400, n))
+    ]
+    assert np.sum(res.first_order) - stats.norm.isf(5e-5) * np.std(sums) <= 1.0
 
 
 def test_tracked_sheet():

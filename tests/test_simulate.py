@@ -276,6 +276,22 @@ def test_incommensurate_wheelbase_is_shifted_exactly(vehicle, points):
 # ----------------------------------------------------------------------------- statistics
 WELCH_SEGMENT_S, WELCH_SEGMENTS = 30.0, 30
 WELCH_LEVEL = 0.95
+#: Fraction of bins inside the band required at every point. False failure for a random seed:
+#: the fraction outside has a standard deviation of 0.0076 over the 886 bins (a Monte Carlo of
+#: this estimator on Gaussian white noise, 600 records: the bins are nearly independent); the
+#: fractions inside seen here are >= 0.932, so 0.89 lies >= 4.6 sd below any expectation within
+#: 1 sd of them: < 2e-6 per point, < 1.5e-5 per test (6 points).
+WELCH_INSIDE = 0.89
+#: False-failure budget of each statistical test below for a random seed (Bonferroni over the
+#: test's m random quantities, each within z standard errors, two-sided normal).
+P_FALSE = 5e-5
+
+
+def _z(m: int) -> float:
+    """Standard errors allowed to each of m quantities: P(any outside) <= P_FALSE."""
+    return float(stats.norm.isf(P_FALSE / (2 * m)))
+
+
 _welch_cache: dict = {}
 
 
@@ -303,7 +319,7 @@ def test_welch_psd_lies_in_the_chi_square_band(models, points, body, v_kmh, cohe
     # Oracle: response.output_psd. A Gaussian record (synthesise_profile method="gaussian"), K =
     # 30 non-overlapping Hann segments of 30 s: estimate/true ~ chi2(2K)/2K where the PSD is
     # smooth over the 0.05 Hz resolution. Level 95 % (two-sided); every bin of 0.5-30 Hz counts
-    # (no selection): at least 90 % of them inside the band at each of A-F. The excess over the
+    # (no selection): at least 89 % of them inside the band at each of A-F. The excess over the
     # nominal 5 % outside (about 1-2 %) is the window's leakage into the geometric-filter notches
     # (exact zeros at e.g. 16.67 Hz at 300 km/h) and the 0.11 Hz wide 2nd bending peak.
     run = _welch_run(models, points, body, v_kmh, coherence)
@@ -315,7 +331,7 @@ def test_welch_psd_lies_in_the_chi_square_band(models, points, body, v_kmh, cohe
     lo, hi = stats.chi2.ppf([(1 - WELCH_LEVEL) / 2, (1 + WELCH_LEVEL) / 2], 2 * k) / (2 * k)
     ratio = p[band] / g
     inside = np.mean((ratio >= lo) & (ratio <= hi), axis=0)
-    assert np.all(inside >= 0.90), dict(zip(points, inside.round(3)))
+    assert np.all(inside >= WELCH_INSIDE), dict(zip(points, inside.round(3)))
 
 
 def _weighted_parts(wt, f_hz, v_m_s, coherence):
@@ -384,12 +400,15 @@ def test_weighted_rms_matches_the_frequency_domain(flexible, points, rms_oracle,
     # Standard error from the PSD: only the cross terms of the two independently synthesised
     # parts vary (simulate.ms_variance_random_phase, (2/T) int G_a G_b df; zero for correlated
     # rails and for the centre line with partial coherence). Record length: 3 SE <= 1 % at
-    # every point. Allowed on top of 3 SE: the digital Wb's known deviation from the analogue
+    # every point. Allowed on top of _z(6) SE: the digital Wb's known deviation from the analogue
     # (computed from its own response: below 5e-4 of the r.m.s. here) and 1e-4 for the alias of
     # the interpolation images and lines vs quadrature (at most 2e-5 and 5e-6: line test and the
-    # correlated records).
+    # correlated records). False failure for a random seed: each of the 6 points within
+    # _z(6) = 4.46 SE, P_FALSE = 5e-5 per test (the mean square is a sum of many independent
+    # line products: normal).
     o = rms_oracle[(v_kmh, coherence)]
-    assert np.all(3 * o["se"] <= RMS_TARGET)
+    z = _z(len(points))
+    assert np.all(3 * o["se"] <= RMS_TARGET) and np.all(z * o["se"] <= 1.5 * RMS_TARGET)
     assert np.all(np.abs(o["bias"]) < 1e-3)
     run = simulate.run_track(
         flexible,
@@ -407,7 +426,7 @@ def test_weighted_rms_matches_the_frequency_domain(flexible, points, rms_oracle,
         ]
     )
     err = td / o["index"] - 1
-    tol = 3 * o["se"] + np.abs(o["bias"]) + 1e-4
+    tol = z * o["se"] + np.abs(o["bias"]) + 1e-4
     assert np.all(np.abs(err) <= tol), dict(zip(points, np.round(err / (o["se"] + 1e-12), 2)))
 
 
@@ -415,8 +434,9 @@ def test_gaussian_p95_factor_on_simulated_blocks(models, points):
     # Oracle: comfort.p95_factor_gaussian (block mean square ~ chi2_nu / nu, nu = 2 B_e T) with
     # the effective bandwidth of the weighted PSD (response.output_psd), against the measured
     # 95th percentile of the 5 s block r.m.s. over the record's r.m.s. (comfort_time). Tolerance:
-    # 3 order-statistic standard errors of a 95th percentile of n blocks,
-    # sqrt(0.05 * 0.95 / n) / density, with the chi-square density (180 blocks here: ~2 %).
+    # _z(18) = 4.69 order-statistic standard errors of a 95th percentile of n blocks,
+    # sqrt(0.05 * 0.95 / n) / density, with the chi-square density (180 blocks here: ~2 %):
+    # false failure for a random seed P_FALSE = 5e-5 over the 3 x 6 percentiles.
     body, v_kmh = "flexible", 300.0
     f = np.linspace(0.2, 100.0, 49901)
     rows = {n: models[body].body_vector(q.x_m, q.y_m) for n, q in points.items()}
@@ -431,7 +451,7 @@ def test_gaussian_p95_factor_on_simulated_blocks(models, points):
             k95 = comfort.p95_factor_gaussian(b_e)
             density = stats.chi2.pdf(k95**2 * nu, nu) * nu * 2 * k95  # of the block rms / rms
             se = math.sqrt(0.05 * 0.95 / td.n_blocks[j]) / density
-            assert abs(td.k95[j] - k95) <= 3 * se, (coherence, name, td.k95[j], k95, se)
+            assert abs(td.k95[j] - k95) <= _z(3 * len(points)) * se, (coherence, name, se)
 
 
 # ----------------------------------------------------------------------------- EN 12299, files

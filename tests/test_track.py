@@ -448,7 +448,8 @@ def test_gaussian_profile_variance_within_chi_square_tolerance():
     # Oracle: with complex-Gaussian coefficients the sample variance of one realisation is
     # V = sum_k w_k E_k, w_k = S(n_k) dn, E_k ~ Exp(1) (chi-square with 2 dof / 2): E[V] = sum w_k,
     # Var[V] = sum w_k^2. The mean of R independent seeds is within 5 sigma = 5 sqrt(sum w_k^2 / R)
-    # of sum w_k (seeds are fixed, so the test is deterministic).
+    # of sum w_k (seeds are fixed, so the test is deterministic). False failure for a random set
+    # of seeds: P(|normal| > 5) = 5.7e-7 (a sum of 32 x hundreds of exponentials: normal).
     s, length, dx, band, reps = tr.fra_class(6), 2000.0, 0.25, (1 / 30, 1 / 3), 32
     nk, dn = _bins(length, dx, band)
     w = s.vertical(nk) * dn

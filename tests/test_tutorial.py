@@ -18,6 +18,10 @@ from pathlib import Path
 
 import pytest
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 TUTORIAL = Path(__file__).resolve().parents[1] / "docs" / "tutorial.md"
 RUN = ("bash", "python")
 SHOWN = ("console", "text")
@@ -54,7 +58,13 @@ def test_every_block_of_the_tutorial_runs(tmp_path):
             script.write_text(code, encoding="utf-8")
             cmd = [sys.executable, str(script)]
         done = subprocess.run(
-            cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120, check=False
+            cmd,
+            cwd=tmp_path,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=HANG_GUARD_S,
+            check=False,
         )
         if done.returncode != 0:
             pytest.fail(

@@ -26,6 +26,10 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 ROOT = Path(__file__).resolve().parents[1]
 #: What the wheel is built from (all that pyproject.toml reads).
 SOURCES = ("pyproject.toml", "README.md", "LICENSE", "src")
@@ -33,7 +37,7 @@ SOURCES = ("pyproject.toml", "README.md", "LICENSE", "src")
 
 def _run(cmd: list[str], cwd: Path, env: dict | None = None) -> str:
     done = subprocess.run(
-        cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=300, check=False
+        cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=HANG_GUARD_S, check=False
     )
     assert done.returncode == 0, f"{cmd}\nstdout:\n{done.stdout}\nstderr:\n{done.stderr}"
     return done.stdout

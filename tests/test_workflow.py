@@ -13,6 +13,10 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = [f"fig{n:02d}" for n in range(3, 16)]
 
@@ -27,7 +31,9 @@ ride:
 """
 
 
-def _snakemake(tree: Path, *args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+def _snakemake(
+    tree: Path, *args: str, timeout: float = HANG_GUARD_S
+) -> subprocess.CompletedProcess:
     cmd = [
         sys.executable,
         "-m",
@@ -169,7 +175,7 @@ def test_rerun_with_nothing_changed_does_nothing(run):
 )
 def test_bad_config_value_fails_naming_the_key(tree, bad, key):
     (tree / "bad.yaml").write_text(bad)
-    proc = _snakemake(tree, "--configfile", "bad.yaml", "-n", timeout=60)
+    proc = _snakemake(tree, "--configfile", "bad.yaml", "-n")
     assert proc.returncode != 0
     out = proc.stdout + proc.stderr
     assert "validat" in out.lower() and key in out, out[-2000:]

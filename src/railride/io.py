@@ -12,6 +12,8 @@ half-written result; a failure or an interruption leaves the previous target unt
   ``.<target name>.<host>-<pid>.<random>.tmp`` and every write first deletes the temporary
   files of the same target left by a writer that no longer runs (killed by SIGKILL or a power
   cut), so a rerun leaves none behind. Temporary files of a live process are left alone.
+* **Durable.** The temporary file is fsynced before the rename and the folder after it, so
+  after a power cut the target holds either the previous content or the whole new one.
 * A target that exists and is not a regular file (``/dev/null``, ``/dev/full``, a FIFO) is
   written directly: renaming onto it would replace the device with a file.
 
@@ -135,6 +137,23 @@ def check_target(path: str | os.PathLike) -> Path:
 _TEMP = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9_]+)-(?P<pid>\d+)\.[0-9a-f]{8}\.tmp$")
 
 
+def _zombie(pid: int) -> bool:
+    """Whether ``pid`` has ended but not been reaped (state Z or X in ``/proc/<pid>/stat``).
+
+    A writer killed by SIGKILL whose parent died with it (``killpg``) stays a zombie until its
+    new parent reaps it, and in a container whose init does not reap, that is never: its pid
+    still answers ``kill(pid, 0)``. Where ``/proc`` is missing (not Linux) it is never a zombie.
+    """
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as handle:
+            stat = handle.read()
+    except OSError:
+        return False
+    # "pid (comm) state ...": comm may hold spaces and parentheses, so split at the last ')'
+    fields = stat[stat.rfind(b")") + 1 :].split()
+    return bool(fields) and fields[0] in (b"Z", b"X")
+
+
 def _alive(pid: int) -> bool:
     if pid == os.getpid():
         return True
@@ -143,8 +162,8 @@ def _alive(pid: int) -> bool:
     except ProcessLookupError:
         return False
     except PermissionError:  # exists, owned by someone else
-        return True
-    return True
+        return not _zombie(pid)
+    return not _zombie(pid)
 
 
 def remove_stale_temporaries(path: str | os.PathLike) -> list[Path]:
@@ -194,6 +213,22 @@ def remove_stale_temporaries(path: str | os.PathLike) -> list[Path]:
         except OSError:
             continue
     return removed
+
+
+def _fsync(path: Path) -> None:
+    """Flush a file's (or a folder's entries') data to the device.
+
+    A file system that cannot sync a folder (EINVAL, some network or FUSE mounts) is let be:
+    the rename is then as durable as that file system makes it.
+    """
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    except OSError as exc:
+        if exc.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
+    finally:
+        os.close(fd)
 
 
 def _umask() -> int:
@@ -250,8 +285,10 @@ def write_atomic(path: str | os.PathLike, fill: Callable[[str], None]) -> Path:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666 & ~_umask())
         os.close(fd)
         fill(os.fspath(tmp))
+        _fsync(tmp)  # the content on disk before the rename makes it visible
         os.replace(tmp, target)
         tmp = None
+        _fsync(target.parent)  # ... and the rename itself
     except OSError as exc:
         raise OutputError(f"{target}: cannot write: {_reason(exc)}") from None
     finally:

@@ -369,12 +369,28 @@ def shard(table: pd.DataFrame, k: int, shards: int) -> pd.DataFrame:
     return table.iloc[edges[k] : edges[k + 1]]
 
 
+def _saltelli_2010(f_a, f_b, f_ab) -> tuple[np.ndarray, np.ndarray]:
+    """First-order and total indices (s, d) from the A, B (s, n) and AB_i (d, s, n) values.
+
+    The estimators of Saltelli et al. (2010), Table 2 (b) and (f), of the values less the mean
+    of A and B (Sobol' & Levitan 1999: it reduces the first-order estimator's variance),
+    normalised by the variance of A and B together: scipy.stats.sobol_indices' default.
+    """
+    mean = np.mean(np.stack([f_a, f_b]), axis=(0, -1))[:, None]
+    f_a, f_b, f_ab = f_a - mean, f_b - mean, f_ab - mean
+    var = np.var(np.stack([f_a, f_b]), axis=(0, -1))
+    first = np.mean(f_b * (f_ab - f_a), axis=-1) / var
+    total = 0.5 * np.mean((f_a - f_ab) ** 2, axis=-1) / var
+    return first.T, total.T
+
+
 def indices(
     table: pd.DataFrame,
     values: np.ndarray,
     parameters: Sequence[str],
     confidence: float = 0.95,
     n_resamples: int = 999,
+    seed: int = 0,
 ) -> pd.DataFrame:
     """First-order and total Sobol indices with bootstrap confidence intervals.
 
@@ -392,6 +408,9 @@ def indices(
         (:meth:`scipy.stats.SobolResult.bootstrap`).
     n_resamples : int
         Bootstrap resamples.
+    seed : int
+        Seed of the bootstrap's resampling (the same seed, the same intervals: reruns are
+        byte-identical).
 
     Returns
     -------
@@ -405,7 +424,7 @@ def indices(
         If ``values`` does not have one finite row per design row, or the table is not a whole
         design (each block and sample once).
     """
-    from scipy.stats import sobol_indices
+    from scipy.stats import bootstrap, sobol_indices
 
     values = np.asarray(values, dtype=float)
     if values.ndim == 1:
@@ -430,13 +449,21 @@ def indices(
     s = values.shape[1]
     f = full.reshape(d + 2, n, s).transpose(0, 2, 1)  # (block, output, sample)
     res = sobol_indices(func={"f_A": f[0], "f_B": f[1], "f_AB": f[2:]}, n=n)
-    boot = res.bootstrap(confidence_level=confidence, n_resamples=n_resamples)
+    # scipy's SobolResult.bootstrap draws from an unseeded generator (its intervals change
+    # from run to run); the same BCa bootstrap over the samples, with a seeded generator:
+    ci = bootstrap(
+        [np.arange(n)],
+        lambda idx: np.stack(_saltelli_2010(f[0][:, idx], f[1][:, idx], f[2:][..., idx])),
+        n_resamples=n_resamples,
+        confidence_level=confidence,
+        method="BCa",
+        vectorized=False,
+        rng=np.random.default_rng(seed),
+    ).confidence_interval
     first = np.atleast_2d(res.first_order).reshape(s, d)
     total = np.atleast_2d(res.total_order).reshape(s, d)
-    fl = np.reshape(boot.first_order.confidence_interval.low, (s, d))
-    fh = np.reshape(boot.first_order.confidence_interval.high, (s, d))
-    tl = np.reshape(boot.total_order.confidence_interval.low, (s, d))
-    th = np.reshape(boot.total_order.confidence_interval.high, (s, d))
+    fl, tl = np.reshape(ci.low, (2, s, d))
+    fh, th = np.reshape(ci.high, (2, s, d))
     rows = []
     for o in range(s):
         for i, name in enumerate(parameters):

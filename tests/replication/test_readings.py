@@ -35,6 +35,10 @@ from railride.response import (
 )
 from railride.ride import ride_grid, ride_index_weight
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 CLAIMS = load_claims()
 
 #: A reduced scan: the factors that shape the structure, at two levels each; the others at
@@ -501,7 +505,9 @@ def test_the_workflow_at_the_default_reading_reproduces_the_scan(bank, tmp_path)
     out = "results/intermediate/ride_sweeps.csv"
     cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-q"]
     cmd += ["--configfile", "config/config.yaml", "at.yaml", "--", out]
-    proc = subprocess.run(cmd, cwd=tree, capture_output=True, text=True, timeout=300, check=False)
+    proc = subprocess.run(
+        cmd, cwd=tree, capture_output=True, text=True, timeout=HANG_GUARD_S, check=False
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     got = pd.read_csv(tree / out)
     assert set(got["definition"]) == {"band_rms_4_20"}

@@ -46,7 +46,9 @@ else:
     wide = wide.reindex(table["scenario"])
     if wide.isna().any().any():
         raise ValueError("sensitivity: some scenarios of the design have no value in the shards")
-    result = indices(table, wide.to_numpy(), sheet.names, sheet.confidence, sheet.n_resamples)
+    result = indices(
+        table, wide.to_numpy(), sheet.names, sheet.confidence, sheet.n_resamples, sheet.seed
+    )
     result.insert(0, "v_kmh", wide.columns.to_numpy()[result.pop("output").to_numpy()])
     result.insert(1, "coherence", sheet.coherence)
     result["definition"] = sheet.definition

@@ -132,7 +132,7 @@ class ExplorerServer(contextlib.AbstractContextManager):
         vehicle: str | os.PathLike[str],
         port: int | None = None,
         env: dict[str, str] | None = None,
-        timeout_s: float = 90.0,
+        timeout_s: float = 600.0,
     ) -> None:
         self.port = free_port() if port is None else port
         self.url = f"http://127.0.0.1:{self.port}/"
