@@ -211,3 +211,49 @@ def test_write_atomic_syncs_before_the_rename(tmp_path, monkeypatch):
     assert kinds == ["fsync", "replace", "fsync"]
     assert events[0][1] == events[1][1]  # the temporary file itself was synced
     assert Path(events[2][1]) == tmp_path.resolve()
+
+
+TERMINATED_WRITER = textwrap.dedent(
+    """
+    import sys, time
+    from railride import io
+
+    io.raise_on_sigterm()
+
+    def fill(tmp):
+        with open(tmp, "w") as handle:
+            handle.write("half of the")
+            handle.flush()
+            print("writing", flush=True)
+            time.sleep(600)
+
+    try:
+        io.write_atomic(sys.argv[1], fill)
+    except io.Terminated:
+        sys.exit(143)
+    """
+)
+
+
+@pytest.mark.parametrize("sig, rc", [(signal.SIGTERM, 143), (signal.SIGINT, -signal.SIGINT)])
+def test_sigterm_and_sigint_remove_the_temporary_file(tmp_path, sig, rc):
+    # Oracle: the file system. A writer stopped by SIGTERM (after raise_on_sigterm, which the
+    # CLI and the workflow scripts install) or SIGINT (KeyboardInterrupt; Python then ends by
+    # the signal itself, rc -2)
+    # runs write_atomic's clean-up: no target, no temporary file. Before, `railride simulate`
+    # stopped by SIGTERM left a 0-byte hidden temporary file.
+    target = tmp_path / "run.csv.gz"
+    proc = subprocess.Popen(
+        [sys.executable, "-c", TERMINATED_WRITER, str(target)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
+    try:
+        assert proc.stdout.readline().strip() == "writing"
+        assert len(_temporaries(tmp_path)) == 1
+    finally:
+        proc.send_signal(sig)
+        assert proc.wait(timeout=HANG_GUARD_S) == rc
+        proc.stdout.close()
+    assert not target.exists() and _temporaries(tmp_path) == []

@@ -6,11 +6,11 @@ value and says what is expected::
 
     speeds_m_s = None: expected a non-empty 1-D array of speeds in m/s, not NoneType
 
-The exception type follows the problem: :class:`TypeError` for a value of the wrong kind
-(``None``, a string where a number belongs, a bool), :class:`ValueError` for a value of the
-right kind outside its range (``nan``, ``-1``, ``1e30``). :class:`ParameterError` (a
-``ValueError``) is raised for vehicle, mode and floor-point data and for whatever the caller
-passes as ``error``.
+The exception type follows the problem, and is always a :class:`ParameterError`:
+:class:`ParameterTypeError` (also a :class:`TypeError`) for a value of the wrong kind
+(``None``, a string where a number belongs, a bool), :class:`ParameterError` itself (a
+:class:`ValueError`) for a value of the right kind outside its range (``nan``, ``-1``,
+``1e30``), or whatever the caller passes as ``error``.
 
 This module imports nothing from railride, so every layer may use it. The functions are small
 and their signatures stable: ``check_number``, ``check_integer``, ``check_instance``,
@@ -32,6 +32,7 @@ __all__ = [
     "MAX_SPEED_KMH",
     "MAX_SPEED_M_S",
     "ParameterError",
+    "ParameterTypeError",
     "as_float_array",
     "check_array",
     "check_array_1d",
@@ -45,7 +46,13 @@ __all__ = [
 
 
 class ParameterError(ValueError):
-    """A vehicle parameter, mode or floor-point table is missing, malformed or out of range."""
+    """A parameter, mode or floor-point table or an argument is missing, malformed or out of
+    range (a ``ValueError``)."""
+
+
+class ParameterTypeError(ParameterError, TypeError):
+    """An argument of the wrong kind (``None``, a name where an object belongs): a
+    :class:`ParameterError` and a ``TypeError`` both."""
 
 
 #: Most speeds one sweep may hold (the CLI's ``--speeds-kmh`` and the workflow's
@@ -96,8 +103,8 @@ def check_number(
     *,
     open_lo: bool = False,
     open_hi: bool = False,
-    error: type[Exception] = ValueError,
-    kind_error: type[Exception] = TypeError,
+    error: type[Exception] = ParameterError,
+    kind_error: type[Exception] = ParameterTypeError,
 ) -> float:
     """A finite real number in ``[lo, hi]`` (``open_lo``/``open_hi``: bound excluded).
 
@@ -157,13 +164,15 @@ def check_integer(
     lo: int | None = None,
     hi: int | None = None,
     *,
-    error: type[Exception] = ValueError,
+    error: type[Exception] = ParameterError,
 ) -> int:
     """An integer (``int`` or numpy integer, not ``bool``, not ``2.0``) in ``[lo, hi]``."""
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} = {_show(value)}: expected an integer, not {type(value).__name__}")
+        raise ParameterTypeError(
+            f"{name} = {_show(value)}: expected an integer, not {type(value).__name__}"
+        )
     k = int(value)
     if (lo is not None and k < lo) or (hi is not None and k > hi):
         lo_t = -math.inf if lo is None else lo
@@ -178,7 +187,9 @@ def check_instance(name: str, value: object, cls: type | tuple[type, ...], expec
     ``expected`` is the reader's wording, e.g. ``"a railride.model.Model (build_model)"``.
     """
     if not isinstance(value, cls):
-        raise TypeError(f"{name} = {_show(value)}: expected {expected}, not {type(value).__name__}")
+        raise ParameterTypeError(
+            f"{name} = {_show(value)}: expected {expected}, not {type(value).__name__}"
+        )
     return value
 
 
@@ -186,25 +197,25 @@ def check_choice(name: str, value: object, choices: Iterable[str]) -> str:
     """One of ``choices`` (strings; compared exactly)."""
     options = tuple(choices)
     if not isinstance(value, str):
-        raise TypeError(
+        raise ParameterTypeError(
             f"{name} = {_show(value)}: expected one of {', '.join(options)}, "
             f"not {type(value).__name__}"
         )
     if value not in options:
-        raise ValueError(f"{name} = {value!r}: expected one of {', '.join(options)}")
+        raise ParameterError(f"{name} = {value!r}: expected one of {', '.join(options)}")
     return value
 
 
 def check_path(name: str, value: object) -> Path:
     """A file-system path given as ``str`` or ``os.PathLike`` (not empty), as a :class:`Path`."""
     if isinstance(value, (bytes, bytearray)) or not isinstance(value, (str, os.PathLike)):
-        raise TypeError(
+        raise ParameterTypeError(
             f"{name} = {_show(value)}: expected a path (str or os.PathLike), "
             f"not {type(value).__name__}"
         )
     path = Path(value)
     if str(value).strip() == "":
-        raise ValueError(f"{name} = {value!r}: expected a path, not an empty string")
+        raise ParameterError(f"{name} = {value!r}: expected a path, not an empty string")
     return path
 
 
@@ -215,12 +226,14 @@ def _in(unit: str) -> str:
 def _float_values(name: str, value: object, what: str) -> np.ndarray:
     """``value`` as floats, or :class:`TypeError` saying it is not ``what``."""
     if value is None or isinstance(value, (str, bytes, dict, set, frozenset)):
-        raise TypeError(f"{name} = {_show(value)}: expected {what}, not {type(value).__name__}")
+        raise ParameterTypeError(
+            f"{name} = {_show(value)}: expected {what}, not {type(value).__name__}"
+        )
     raw = np.asarray(value)
     if raw.dtype == bool or not (
         np.issubdtype(raw.dtype, np.integer) or np.issubdtype(raw.dtype, np.floating)
     ):
-        raise TypeError(f"{name} = {_show(value)}: expected {what}, not dtype {raw.dtype}")
+        raise ParameterTypeError(f"{name} = {_show(value)}: expected {what}, not dtype {raw.dtype}")
     return raw.astype(float)
 
 
@@ -273,7 +286,7 @@ def check_array(
     open_lo: bool = False,
     open_hi: bool = False,
     min_size: int = 1,
-    error: type[Exception] = ValueError,
+    error: type[Exception] = ParameterError,
 ) -> np.ndarray:
     """A float array of any shape (a number: 0-d) of finite values in ``[lo, hi]``.
 
@@ -332,7 +345,7 @@ def check_array_1d(
     open_hi: bool = False,
     min_size: int = 1,
     max_size: int | None = None,
-    error: type[Exception] = ValueError,
+    error: type[Exception] = ParameterError,
 ) -> np.ndarray:
     """A 1-D float array of finite values in ``[lo, hi]``; a scalar counts as one value.
 

@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import __version__, io
+from . import __version__, budget, io, progress
 from ._checks import MAX_SPEED_KMH, MAX_SPEEDS, ParameterError, check_choice, range_text
 
 if TYPE_CHECKING:  # pandas costs ~0.7 s to import: only the commands that compute need it
@@ -424,19 +424,10 @@ def _parse_coherences(text: str) -> tuple[str, ...]:
     return coherences
 
 
-def _cmd_simulate(args) -> int:
-    import numpy as np
+def _simulate_run(args, model, points, spectrum, v):
+    from . import simulate
 
-    from . import simulate, track
-    from .response import output_psd, wheel_transfer
-
-    if (args.track_km is None) == (args.duration_s is None):
-        raise ValueError("--track-km / --duration-s: give exactly one of them")
-    model = _build(args)
-    points = _parse_points(args.points, args.points_file, model.vehicle)
-    spectrum = track.by_name(args.spectrum)
-    v = args.speed_kmh / 3.6
-    run = simulate.run_track(
+    return simulate.run_track(
         model,
         spectrum,
         v,
@@ -450,8 +441,31 @@ def _cmd_simulate(args) -> int:
         fs_min_hz=args.fs_min,
         method=args.method,
         start=args.start,
-        progress=simulate.progress_printer("railride simulate", min_samples=1 << 18),
+        progress=progress.printer("railride simulate", "samples"),
     )
+
+
+def _cmd_simulate(args) -> int:
+    import numpy as np
+
+    from . import simulate, track
+    from .response import output_psd, wheel_transfer
+
+    if (args.track_km is None) == (args.duration_s is None):
+        raise ValueError("--track-km / --duration-s: give exactly one of them")
+    model = _build(args)
+    points = _parse_points(args.points, args.points_file, model.vehicle)
+    spectrum = track.by_name(args.spectrum)
+    v = args.speed_kmh / 3.6
+    try:
+        run = _simulate_run(args, model, points, spectrum, v)
+    except budget.ResourceError as exc:  # name the option the user typed, not run_track's
+        flag, value = (
+            ("--duration-s", args.duration_s)
+            if args.track_km is None
+            else ("--track-km", args.track_km)
+        )
+        raise budget.ResourceError(f"{flag} = {value:g}: {str(exc).split(': ', 1)[1]}") from None
     print(
         f"# {run.record_s:.6g} s of track ({run.record_s * v / 1000:.6g} km at {args.speed_kmh:g} "
         f"km/h), fs = {run.fs_hz:.6g} Hz, dx = {run.dx_m:.6g} m, {run.n_samples} samples x "
@@ -768,6 +782,18 @@ def build_parser() -> argparse.ArgumentParser:
     """
     parser = _Parser(prog="railride", description=__doc__.splitlines()[0], formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"railride {__version__}")
+    parser.add_argument(
+        "--max-memory-gb",
+        type=_number("--max-memory-gb", 0.0, 1e6, "GB"),
+        help=f"refuse a computation estimated above this memory, GB (default "
+        f"{budget.MAX_MEMORY_GB:g}, or RAILRIDE_MAX_MEMORY_GB)",
+    )
+    parser.add_argument(
+        "--max-minutes",
+        type=_number("--max-minutes", 0.0, 1e6, "min"),
+        help=f"refuse a computation estimated above this time, min (default "
+        f"{budget.MAX_MINUTES:g}, or RAILRIDE_MAX_MINUTES)",
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="command")
 
     p = _add_command(sub, "modes", "natural frequencies, damping ratios and names of the modes")
@@ -955,8 +981,8 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success, 2 on bad input (one line on stderr), 130 on Ctrl-C, 141 on
-        a closed output pipe.
+        Exit status: 0 on success, 2 on bad input (one line on stderr), 130 on Ctrl-C, 143 on
+        SIGTERM, 141 on a closed output pipe.
     """
     parser = build_parser()
     try:
@@ -964,15 +990,20 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help (0) or a usage error (2), already printed on one line
         return exc.code if isinstance(exc.code, int) else 2
     command = args.command
+    io.raise_on_sigterm()  # SIGTERM, like Ctrl-C, removes the temporary file being written
     try:
         _check_outputs(args)
         if command in ("psd", "sweep", "simulate", "map", "chart") and not args.points_file:
             default = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
             args.points_file = str(default) if default.is_file() else None
-        return args.func(args)
+        with budget.limits(args.max_memory_gb, args.max_minutes):
+            return args.func(args)
     except KeyboardInterrupt:
         print(f"railride {command}: interrupted", file=sys.stderr)
         return 130
+    except io.Terminated:
+        print(f"railride {command}: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:  # e.g. `railride sweep ... | head`: stop quietly
         try:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 (no flush error at exit)

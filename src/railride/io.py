@@ -14,6 +14,9 @@ half-written result; a failure or an interruption leaves the previous target unt
   cut), so a rerun leaves none behind. Temporary files of a live process are left alone.
 * **Durable.** The temporary file is fsynced before the rename and the folder after it, so
   after a power cut the target holds either the previous content or the whole new one.
+* **SIGTERM and SIGINT clean up.** SIGINT raises ``KeyboardInterrupt``; after
+  :func:`raise_on_sigterm` SIGTERM raises :class:`Terminated`: either way the temporary file
+  is removed on the way out (the CLI and the workflow scripts install it).
 * A target that exists and is not a regular file (``/dev/null``, ``/dev/full``, a FIFO) is
   written directly: renaming onto it would replace the device with a file.
 
@@ -27,7 +30,9 @@ import errno
 import os
 import re
 import secrets
+import signal
 import socket
+import threading
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -39,7 +44,9 @@ if TYPE_CHECKING:  # annotations only: this module imports neither pandas nor ma
 
 __all__ = [
     "OutputError",
+    "Terminated",
     "check_target",
+    "raise_on_sigterm",
     "remove_stale_temporaries",
     "save_figure",
     "write_atomic",
@@ -56,6 +63,31 @@ LEGACY_TEMP_AGE_S = 3600.0
 
 class OutputError(OSError):
     """A result file could not be written; the message names the target and the reason."""
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived (after :func:`raise_on_sigterm`); like ``KeyboardInterrupt``, not an
+    ``Exception``, so only clean-up code (``finally``) runs on the way out."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated(f"signal {signum}")
+
+
+def raise_on_sigterm() -> bool:
+    """Make SIGTERM raise :class:`Terminated` in the main thread, so that ``finally`` blocks
+    (the removal of :func:`write_atomic`'s temporary file) run instead of the process ending
+    on the spot.
+
+    Returns
+    -------
+    bool
+        Whether the handler was installed (only the main thread can install one).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return False
+    signal.signal(signal.SIGTERM, _terminated)
+    return True
 
 
 def _host() -> str:

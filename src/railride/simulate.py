@@ -114,7 +114,6 @@ from __future__ import annotations
 
 import gzip
 import math
-import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -124,9 +123,10 @@ import pandas as pd
 from numpy.typing import ArrayLike
 from scipy import linalg
 
-from . import comfort
+from . import budget, comfort
 from . import track as trk
-from ._checks import check_number
+from ._checks import MAX_SPEED_M_S, check_instance, check_number
+from .budget import check as check_budget
 from .io import write_atomic
 from .model import Model
 from .parameters import FloorPoint
@@ -777,6 +777,44 @@ def _advance(z: np.ndarray, samples: float) -> np.ndarray:
     return np.fft.irfft(spec, n=n)
 
 
+#: Bytes per sample of the rail profiles' synthesis (spectra and transforms, transient) and of
+#: the analysis that follows a run (weighted records, block r.m.s.), upper bounds.
+_SYNTH_BYTES_PER_SAMPLE = 32
+_ANALYSIS_BYTES_PER_SAMPLE = 16
+
+
+def run_estimate(
+    n_samples: int, n_discard: int, n_points: int, n_wheelsets: int, integer_offsets: bool
+) -> tuple[float, float]:
+    """Memory (bytes) and time (s) of :func:`run_track` and the analysis of its record.
+
+    Parameters
+    ----------
+    n_samples, n_discard : int
+        Samples of the record and of the discarded transient.
+    n_points : int
+        Output points.
+    n_wheelsets : int
+        Wheelsets (contacts per rail).
+    integer_offsets : bool
+        Whether every wheelset reads the rail at a whole sample (else each reads its own
+        shifted copy of both rails).
+
+    Returns
+    -------
+    (float, float)
+        Bytes (every large array at once) and seconds (one core, quiet machine:
+        :data:`railride.budget.SIMULATE_S_PER_SAMPLE_POINT`).
+    """
+    total = n_samples + n_discard
+    per_sample = 16 + _SYNTH_BYTES_PER_SAMPLE + _ANALYSIS_BYTES_PER_SAMPLE
+    if not integer_offsets:
+        per_sample += 16 * n_wheelsets
+    nbytes = 8.0 * total * n_points + float(per_sample) * n_samples
+    seconds = budget.SIMULATE_S_PER_SAMPLE_POINT * total * n_points
+    return nbytes, seconds
+
+
 def run_track(
     model: Model,
     spectrum: trk.TrackSpectrum,
@@ -837,9 +875,22 @@ def run_track(
     ------
     ValueError
         For an unknown quantity, start, coherence model or method, a bad seed, record length
-        or band, or both or neither of ``record_s`` and ``track_m``.
+        or band, or both or neither of ``record_s`` and ``track_m``; a
+        :class:`railride._checks.ParameterTypeError` for a model or spectrum of the wrong
+        type; a :class:`railride._checks.ParameterError` for a speed above
+        :data:`railride._checks.MAX_SPEED_M_S`.
+    railride.budget.ResourceError
+        For a record whose estimate (:func:`run_estimate`) exceeds the memory or time limit
+        (:mod:`railride.budget`), before anything is allocated.
     """
-    v = _positive(v_m_s, "v_m_s", "m/s")
+    check_instance("model", model, Model, "a railride.model.Model (railride.model.build_model)")
+    check_instance(
+        "spectrum",
+        spectrum,
+        trk.TrackSpectrum,
+        "a railride.track.TrackSpectrum (e.g. railride.track.by_name('fra6'))",
+    )
+    v = check_number("v_m_s", v_m_s, 0.0, MAX_SPEED_M_S, "m/s", open_lo=True)
     if quantity not in _QUANTITIES:
         raise ValueError(f"quantity = {quantity!r}: expected one of {tuple(_QUANTITIES)}")
     if start not in ("periodic", "rest"):
@@ -877,6 +928,16 @@ def run_track(
 
     fs, dx, offsets, integer = sample_rate(model, v, fs_min)
     n = round(record_s * fs)
+    modal = modal_form(model)
+    n_discard = 0 if start == "periodic" else math.ceil(transient_s(modal) * fs)
+    nbytes, seconds = run_estimate(n, n_discard, len(names), offsets.size, integer)
+    what = "record_s" if track_m is None else "track_m"
+    check_budget(
+        f"{what} = {record_s if track_m is None else track_m:g}",
+        nbytes,
+        seconds,
+        f"{n + n_discard:.4g} samples at {fs:g} Hz x {len(names)} point(s)",
+    )
     n_band = tuple(float(x) for x in trk.spatial_frequency([f_lo, f_hi], v))  # cycle/m
     rails = tuple(
         foh_preemphasis(
@@ -896,9 +957,7 @@ def run_track(
     if rails[0].size != n:
         raise AssertionError("profile length differs from the record length")
 
-    modal = modal_form(model)
     g = modal.output_matrix(acceleration_rows(model, rows))
-    n_discard = 0 if start == "periodic" else math.ceil(transient_s(modal) * fs)
     whole = np.floor(offsets).astype(np.int64)
     frac = offsets - whole
     if integer:
@@ -1311,7 +1370,7 @@ def _csv_chunks(run: TrackRun, float_format: str):
     def fmt(x: float) -> str:
         return float_format % x
 
-    times = [fmt(t) for t in run.t_s.tolist()]
+    t_s = run.t_s
     for j, name in enumerate(run.names):
         fixed = (
             run.body,
@@ -1324,10 +1383,14 @@ def _csv_chunks(run: TrackRun, float_format: str):
             fmt(run.y_m[j]),
         )
         prefix = ",".join(fixed) + ","
-        lines = [
-            f"{prefix}{t},{float_format % a}" for t, a in zip(times, run.values[:, j].tolist())
-        ]
-        yield ("\n".join(lines) + "\n").encode()
+        # in blocks of samples: the text of a whole point would take ~80 bytes per sample
+        for k0 in range(0, t_s.size, BLOCK_SAMPLES):
+            k1 = k0 + BLOCK_SAMPLES
+            lines = [
+                f"{prefix}{fmt(t)},{float_format % a}"
+                for t, a in zip(t_s[k0:k1].tolist(), run.values[k0:k1, j].tolist())
+            ]
+            yield ("\n".join(lines) + "\n").encode()
 
 
 def _csv_field(text: str) -> str:
@@ -1335,23 +1398,3 @@ def _csv_field(text: str) -> str:
     if any(c in text for c in ',"\n\r'):
         return '"' + text.replace('"', '""') + '"'
     return text
-
-
-def progress_printer(label: str = "simulate", stream=None, min_samples: int = 1 << 20):
-    """A ``progress(done, total)`` callback printing a percentage to ``stream`` (stderr) for
-    runs of at least ``min_samples`` samples."""
-    out = sys.stderr if stream is None else stream
-    last = [-1]
-
-    def report(done: int, total: int) -> None:
-        if total < min_samples:
-            return
-        pct = int(100 * done / total)
-        if pct != last[0]:
-            last[0] = pct
-            out.write(f"\r{label}: {pct:3d} %")
-            if done >= total:
-                out.write("\n")
-            out.flush()
-
-    return report

@@ -43,6 +43,7 @@ def start_log(snakemake) -> logging.Logger:
         log.error("rule %s failed", snakemake.rule, exc_info=(kind, value, tb))
 
     sys.excepthook = hook
+    io.raise_on_sigterm()  # a cancelled job removes the temporary file it was writing
     return log
 
 
