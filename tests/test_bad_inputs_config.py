@@ -109,13 +109,18 @@ def test_shipped_config_and_example_spectrum_pass():
         check_config(_set(copy.deepcopy(CONFIG), "readings.figures_at", ok))
 
 
-def test_snakemake_stops_before_any_job(tmp_path):
+def _tree(tmp_path):
     tree = tmp_path / "wf"
     ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", ".snakemake", "results")
     tree.mkdir()
     shutil.copy2(ROOT / "Snakefile", tree / "Snakefile")
     for sub in ("config", "workflow", "data", "src"):
         shutil.copytree(ROOT / sub, tree / sub, ignore=ignore)
+    return tree
+
+
+def test_snakemake_stops_before_any_job(tmp_path):
+    tree = _tree(tmp_path)
     ride = copy.deepcopy(CONFIG["ride"])
     ride["speeds"]["step_m_s"] = 1e-6
     (tree / "bad.yaml").write_text(yaml.safe_dump({"ride": ride}))
@@ -131,4 +136,27 @@ def test_snakemake_stops_before_any_job(tmp_path):
     assert proc.returncode != 0, out[-2000:]
     assert "config key 'ride.speeds.step_m_s' = 1e-06" in out, out[-2000:]
     assert "Traceback" not in out and "_config_check.py" not in out, out[-2000:]
+    assert not (tree / "results").exists()
+
+
+def test_a_bad_study_sheet_stops_snakemake_before_any_job(tmp_path):
+    # Before, the sheets were parsed but their scenarios not loaded when the Snakefile loaded
+    # (an unknown `set` key, cs = -1, F.y_m = 5 and point_names [Z] all passed `snakemake -n`,
+    # and the job then failed). Now load_study checks every scenario at load.
+    tree = _tree(tmp_path)
+    sheet = yaml.safe_load((tree / "config" / "studies" / "damping.yaml").read_text())
+    sheet["scenarios"].append({"scenario": "bad", "set": {"cs": -1.0}})
+    (tree / "config" / "studies" / "damping.yaml").write_text(yaml.safe_dump(sheet))
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "study_damping"],
+        cwd=tree,
+        capture_output=True,
+        text=True,
+        timeout=HANG_GUARD_S,
+        check=False,
+    )
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0, out[-2000:]
+    assert "study 'damping', scenario 'bad'" in out and "'cs'" in out, out[-2000:]
+    assert "-1.0: expected >= 0 N s/m" in out, out[-2000:]
     assert not (tree / "results").exists()

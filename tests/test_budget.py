@@ -120,3 +120,27 @@ def test_progress_can_be_silenced(monkeypatch):
     bar(1)
     bar(2)
     assert out.getvalue() == ""
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["map", "--dx-m", "1e-4", "--dy-m", "1e-4"], ["--dx-m = 0.0001, --dy-m = 0.0001", "TB"]),
+        (["map", "--speeds-kmh", "90:396:0.01"], ["30601 speeds: needs about", "GB of memory"]),
+        (["map", "--half-width-m", "5"], ["--half-width-m = 5.0: expected at most", "1.69 m"]),
+        (["chart", "--values", "6:16:0.0001"], ["--values = '6:16:0.0001': 100001 values"]),
+        (["chart", "--values", "6:16:0.001", "--speeds-kmh", "90:396:1"], ["would take about"]),
+        (["chart", "--rigid"], ["first bending mode (drop --rigid)"]),
+        (["sweep", "--speeds-kmh", "90:650:10"], ["--speeds-kmh = '90:650:10'", "<= 600 km/h"]),
+    ],
+)
+def test_cli_sizes_are_refused_up_front_in_one_line(capsys, tmp_path, args, words):
+    # the examples: rc 2, one line naming the option, its value and the limit, and
+    # nothing written (each would have run for minutes or failed allocating tens of GB)
+    out = tmp_path / "out.csv"
+    assert cli.main([args[0], "--vehicle", VEHICLE, *args[1:], "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    for word in words:
+        assert word in err, (word, err)
+    assert not out.exists()

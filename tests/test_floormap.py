@@ -11,8 +11,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railride import cli, track
-from railride.floormap import floor_grid, floor_map, floor_response, worst_point
+from railride import budget, cli, track
+from railride._checks import ParameterError
+from railride.budget import ResourceError
+from railride.floormap import (
+    MAP_BYTES_PER_ROW,
+    floor_grid,
+    floor_map,
+    floor_response,
+    map_estimate,
+    worst_point,
+)
 from railride.parameters import FloorPoint
 from railride.ride import ride_grid, ride_sweep
 
@@ -126,8 +135,40 @@ def test_bad_positions_are_refused(fr):
         fr.index([25.0], [0.0])
     with pytest.raises(ValueError, match="dx_m"):
         floor_grid(24.5, 1.69, 0.0, 0.1)
-    with pytest.raises(ValueError, match="tol_m"):
-        worst_point(fr, HALF, coarse_m=0.5, tol_m=1.0)
+    with pytest.raises(ParameterError, match="tol_m = 0"):
+        worst_point(fr, HALF, tol_m=0)
+    # the library refuses what the CLI refuses: off the 3.38 m floor, with the CLI's message
+    with pytest.raises(ParameterError, match=r"x_m, y_m = \(10.0, 5.0\): .* width/2 = 1.69 m"):
+        fr.index([10.0], [5.0])
+    for call in (lambda: floor_map(fr, 5.0), lambda: worst_point(fr, 5.0)):
+        with pytest.raises(ParameterError, match="half_width_m = 5.0: expected at most the car"):
+            call()
+
+
+def test_a_tolerance_above_the_coarse_step_widens_the_coarse_grid(fr):
+    # Oracle: the convexity in y (module docstring): the worst point of every case lies on a
+    # side wall, and x is within the tolerance of the fine search's x. Before, tol_m = 1 passed
+    # the CLI's range and then failed on the undocumented coarse_m = 0.5.
+    fine, rough = worst_point(fr, HALF, tol_m=0.01), worst_point(fr, HALF, tol_m=1.0)
+    assert np.all(np.abs(rough["y_m"]) == HALF)
+    assert np.all(np.abs(rough["x_m"] - fine["x_m"]) <= 1.0 + 0.01)
+
+
+def test_map_and_worst_point_sizes_are_refused_before_allocating(fr):
+    # a 1e-4 m grid: ~2.5e5 x 3.4e4 nodes x 4 cases, ~1e10 rows; refused by the estimate
+    # (railride.budget), not by numpy's "Unable to allocate 61.7 GiB"
+    with pytest.raises(ResourceError, match=r"dx_m = 0.0001, dy_m = 0.0001: needs about .* TB"):
+        floor_map(fr, HALF, 1e-4, 1e-4)
+    rows, nbytes, _ = map_estimate(24.5, HALF, 0.5, 0.5, 2, 2)
+    assert rows == 50 * 8 * 2 * 2 and nbytes == MAP_BYTES_PER_ROW * rows  # floor_grid's nodes
+    with budget.limits(max_minutes=1e-6), pytest.raises(ResourceError, match="worst_point: 2 sp"):
+        worst_point(fr, HALF)
+
+
+def test_worst_point_reports_progress_per_case(fr):
+    seen = []
+    worst_point(fr, HALF, tol_m=0.1, progress=lambda done, total: seen.append((done, total)))
+    assert seen == [(k, 4) for k in range(1, 5)]  # 2 coherences x 2 speeds
 
 
 def test_cli_map(tmp_path, capsys):

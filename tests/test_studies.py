@@ -134,6 +134,8 @@ def test_worst_by_speed_and_summary():
         ({"move": {"G.y_m": 1.0}}, "scenario 'x'.*'G.y_m'"),
         ({"point_names": ["Z"]}, "scenario 'x'.*'Z'"),
         ({"speeds_kmh": "300:200:10"}, "scenario 'x'.*speeds_kmh"),
+        # the engine's (and the CLI's) limit, not the sheet schema's old 1000 km/h
+        ({"speeds_kmh": "600:650:10"}, "scenario 'x'.*speeds_kmh = '600:650:10'.*<= 600 km/h"),
         ({"coherence": ["partly"]}, "scenario 'x'.*coherence"),
         ({"body": "soft"}, "scenario 'x'.*body"),
         ({"colour": "red"}, "scenario 'x'.*colour"),

@@ -41,6 +41,8 @@ __all__ = [
     "check_integer",
     "check_number",
     "check_path",
+    "parse_range",
+    "parse_speeds_kmh",
     "range_text",
 ]
 
@@ -364,3 +366,110 @@ def check_array_1d(
     return check_array(
         name, arr, lo, hi, unit, open_lo=open_lo, open_hi=open_hi, min_size=0, error=error
     )
+
+
+def parse_range(
+    name: str,
+    value: object,
+    lo: float = 0.0,
+    hi: float = math.inf,
+    unit: str = "",
+    max_count: int = MAX_SPEEDS,
+    what: str = "values",
+) -> np.ndarray:
+    """Values from ``"first:last:step"`` (last included when on the step), ``"a,b,c"``, one
+    number or a list of numbers; every value in ``lo < v <= hi``, at most ``max_count``.
+
+    The one parser of ranges typed by a user: the CLI's ``--speeds-kmh`` and ``--values``,
+    the study sheets' ``speeds_kmh``, the workflow configuration (:func:`parse_speeds_kmh`).
+
+    Parameters
+    ----------
+    name : str
+        Option or key named in the error, e.g. ``"--speeds-kmh"``.
+    value : str, number or sequence of numbers
+        The text or values, in ``unit``.
+    lo, hi : float
+        Range of every value, ``lo < v <= hi``, in ``unit``.
+    unit : str
+        Unit in the message.
+    max_count : int
+        Most values.
+    what : str
+        The values' name in the message (``"speeds"``).
+
+    Returns
+    -------
+    ndarray
+        The values, in ``unit``.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``name``, ``value``, the syntax, the range and the count limit.
+    """
+    bound = range_text("v", lo, hi, unit, open_lo=True)
+    expected = (
+        f"'first:last:step' with first <= last and step > 0, or a comma-separated list; "
+        f"{bound}, at most {max_count} {what}"
+    )
+    fail = ParameterError(f"{name} = {_show(value)}: expected {expected}")
+    try:
+        if isinstance(value, str) and ":" in value:
+            first, last, step = (float(t) for t in value.split(":"))
+            if not (first <= last and step > 0 and math.isfinite(last - first)):
+                raise ValueError
+            count = math.floor((last - first) / step + 1e-9) + 1
+            if count > max_count:
+                raise ParameterError(
+                    f"{name} = {value!r}: {count} {what}; expected at most {max_count} {what} "
+                    "(use a larger step)"
+                )
+            values = first + step * np.arange(count)
+        else:
+            if isinstance(value, str):
+                items = [t for t in value.split(",") if t.strip()]
+            elif isinstance(value, (list, tuple, np.ndarray)):
+                items = list(np.ravel(value)) if isinstance(value, np.ndarray) else value
+            else:
+                items = [value]
+            if any(isinstance(v, (bool, np.bool_)) or v is None for v in items):
+                raise ValueError
+            values = np.array([float(v) for v in items], dtype=float)
+    except ParameterError:
+        raise
+    except (TypeError, ValueError):
+        raise fail from None
+    if values.size > max_count:
+        raise ParameterError(f"{name}: {values.size} values, more than the {max_count} allowed")
+    if (
+        values.size == 0
+        or not np.all(np.isfinite(values))
+        or np.any((values <= lo) | (values > hi))
+    ):
+        raise fail
+    return values
+
+
+def parse_speeds_kmh(value: object, name: str = "speeds_kmh") -> np.ndarray:
+    """Train speeds, km/h: :func:`parse_range` with ``0 < v <=`` :data:`MAX_SPEED_KMH` and at
+    most :data:`MAX_SPEEDS` speeds (the one speed limit of the CLI, sheets, config, library).
+
+    Parameters
+    ----------
+    value : str, number or sequence of numbers
+        ``"90:396:2"``, ``"180,270"``, ``300`` or ``[180, 270]``, km/h.
+    name : str
+        Option or key named in the error.
+
+    Returns
+    -------
+    ndarray
+        Speeds, km/h.
+
+    Raises
+    ------
+    ParameterError
+        For anything else.
+    """
+    return parse_range(name, value, 0.0, MAX_SPEED_KMH, "km/h", MAX_SPEEDS, "speeds")

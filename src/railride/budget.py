@@ -51,7 +51,7 @@ MAX_MINUTES: float = 60.0
 #: simulate: modal recursion, weighting and CSV text of one sample of one point.
 SIMULATE_S_PER_SAMPLE_POINT: float = 3.5e-6
 #: map: one row of the floor map table (quadratic form, frame, CSV text).
-MAP_S_PER_ROW: float = 8e-6
+MAP_S_PER_ROW: float = 1e-5
 #: chart / studies: one design evaluated (model, frequency response, speed sweep).
 DESIGN_S_PER_EVALUATION: float = 0.15
 

@@ -25,12 +25,19 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
+from . import budget
 from .frf import modes
 from .model import Model, build_variant
 from .parameters import with_overrides
 from .studies import Evaluator
 
-__all__ = ["CHART_PARAMETERS", "design_chart", "in_situ_frequency", "minimum_frequency"]
+__all__ = [
+    "CHART_PARAMETERS",
+    "chart_estimate",
+    "design_chart",
+    "in_situ_frequency",
+    "minimum_frequency",
+]
 
 #: Parameters a chart can vary (``--set`` names) and what they are.
 CHART_PARAMETERS = {
@@ -64,11 +71,44 @@ def in_situ_frequency(model: Model) -> tuple[float, float]:
     return float(row["f_undamped_hz"].iloc[0]), float(row["f_damped_hz"].iloc[0])
 
 
+#: Bytes per row of a chart (16 columns) and per speed, point and coherence model of one
+#: design's index array, upper bounds.
+CHART_BYTES_PER_ROW = 400
+#: Seconds per design (model and frequency response) and per speed and coherence model of its
+#: sweep (one core, quiet machine: the default chart, 42 designs x 103 speeds, takes ~6 s;
+#: 12 designs x 30601 speeds took 595 s on a loaded machine).
+DESIGN_S = 0.1
+SWEEP_S_PER_SPEED = 1e-3
+
+
+def chart_estimate(
+    n_values: int, n_speeds: int, n_coherences: int, n_points: int
+) -> tuple[float, float]:
+    """Memory (bytes) and time (s) of :func:`design_chart`.
+
+    Parameters
+    ----------
+    n_values, n_speeds, n_coherences, n_points : int
+        Values of the parameter, speeds, coherence models and candidate points.
+
+    Returns
+    -------
+    (float, float)
+        Bytes and seconds (one core, quiet machine).
+    """
+    designs = n_values + 1  # and the rigid reference
+    rows = n_values * n_speeds * n_coherences
+    nbytes = CHART_BYTES_PER_ROW * rows + 8.0 * 2 * n_coherences * n_speeds * n_points
+    seconds = designs * (DESIGN_S + SWEEP_S_PER_SPEED * n_speeds * n_coherences)
+    return float(nbytes), seconds
+
+
 def design_chart(
     base: Evaluator,
     parameter: str,
     values: Sequence[float],
     fixed: Mapping[str, float] | None = None,
+    progress=None,
 ) -> pd.DataFrame:
     """The chart's data: every value of ``parameter`` x every speed x coherence model.
 
@@ -83,6 +123,8 @@ def design_chart(
         Values of the parameter (Hz or -), validated like ``--set``.
     fixed : mapping, optional
         Other ``--set`` changes applied at every value.
+    progress : callable(done, total), optional
+        Called after every value (:mod:`railride.progress`).
 
     Returns
     -------
@@ -95,12 +137,22 @@ def design_chart(
     ------
     ValueError
         For an unknown parameter, or fewer than two increasing values.
+    railride.budget.ResourceError
+        For more designs x speeds than the time limit allows (:func:`chart_estimate`).
     """
     if parameter not in CHART_PARAMETERS:
         raise ValueError(f"parameter = {parameter!r}: expected one of {tuple(CHART_PARAMETERS)}")
     vals = np.asarray(values, dtype=float)
     if vals.ndim != 1 or vals.size < 2 or np.any(np.diff(vals) <= 0):
         raise ValueError(f"values = {list(values)!r}: expected at least two increasing values")
+    n_speeds = np.asarray(base.speeds_m_s).size
+    nbytes, seconds = chart_estimate(vals.size, n_speeds, len(base.coherences), len(base.points))
+    budget.check(
+        f"values ({vals.size} values)",
+        nbytes,
+        seconds,
+        f"{vals.size + 1} designs x {n_speeds} speeds x {len(base.coherences)} coherence models",
+    )
     fixed = dict(fixed or {})
     rigid = replace(base, body="rigid")
     rigid_index = rigid.indices(fixed)  # (n_coh, Nv, P): the rigid body has no bending mode
@@ -113,6 +165,8 @@ def design_chart(
         vehicle = with_overrides(base.vehicle, overrides)
         mode = vehicle.modes_of("bending")[0]
         f_und, f_dmp = in_situ_frequency(build_variant(vehicle, base.body)[0])
+        if progress is not None:
+            progress(len(frames) // len(base.coherences) + 1, vals.size)
         for ic, coh in enumerate(base.coherences):
             worst = flex[ic].argmax(axis=-1)
             sel = np.arange(speeds.size)

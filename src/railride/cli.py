@@ -21,7 +21,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from . import __version__, budget, io, progress
-from ._checks import MAX_SPEED_KMH, MAX_SPEEDS, ParameterError, check_choice, range_text
+from ._checks import (
+    MAX_SPEED_KMH,
+    MAX_SPEEDS,
+    ParameterError,
+    check_choice,
+    parse_range,
+    parse_speeds_kmh,
+    range_text,
+)
 
 if TYPE_CHECKING:  # pandas costs ~0.7 s to import: only the commands that compute need it
     import pandas
@@ -56,7 +64,7 @@ def write_csv_atomic(
     railride.io.OutputError
         (an ``OSError``) naming ``path`` and the reason.
     """
-    io.write_csv(frame, path, float_format=float_format)
+    io.write_csv(frame, path, float_format, progress.printer(f"writing {path}", "rows"))
 
 
 class _Parser(argparse.ArgumentParser):
@@ -336,37 +344,9 @@ def _cmd_psd(args) -> int:
 
 
 def _parse_speeds_kmh(text: str):
-    """Speeds from "90:396:2" (first:last:step, km/h, last included when on the step) or "180,270,300"."""
-    import numpy as np
-
-    try:
-        if ":" in text:
-            first, last, step = (float(t) for t in text.split(":"))
-            if not (0 < first <= last and step > 0):
-                raise ValueError
-            count = int(np.floor((last - first) / step + 1e-9)) + 1
-            if count > MAX_SPEEDS:
-                raise ValueError
-            speeds = first + step * np.arange(count)
-        else:
-            speeds = np.array([float(t) for t in text.split(",") if t.strip()])
-    except ValueError:
-        raise ValueError(
-            f"--speeds-kmh = {text!r}: expected 'first:last:step' with 0 < first <= last, step > 0 and "
-            f"at most {MAX_SPEEDS} speeds, or a comma-separated list, in km/h"
-        ) from None
-    if (
-        speeds.size == 0
-        or speeds.size > MAX_SPEEDS
-        or not np.all(np.isfinite(speeds))
-        or np.any(speeds <= 0)
-        or np.any(speeds > MAX_SPEED_KMH)
-    ):
-        raise ValueError(
-            f"--speeds-kmh = {text!r}: expected 1 to {MAX_SPEEDS} speeds, 0 < v <= "
-            f"{MAX_SPEED_KMH:g} km/h (the wheel-rail record is 574.8 km/h)"
-        )
-    return speeds
+    """Speeds from "90:396:2" (first:last:step, km/h) or "180,270,300" (the one parser,
+    :func:`railride._checks.parse_speeds_kmh`)."""
+    return parse_speeds_kmh(text, "--speeds-kmh")
 
 
 def _cmd_sweep(args) -> int:
@@ -506,24 +486,31 @@ def _cmd_simulate(args) -> int:
 
 def _cmd_map(args) -> int:
     from . import track
-    from .floormap import floor_map, floor_response, worst_point
+    from .floormap import check_half_width, floor_map, floor_response, map_estimate, worst_point
     from .ride import DEFINITIONS, ride_grid
 
     speeds_kmh = args.speeds_kmh
     model = _build(args)
     half = 0.5 * model.vehicle.width if args.half_width_m is None else args.half_width_m
-    if half > 0.5 * model.vehicle.width * (1 + 1e-12):
-        raise ValueError(
-            f"--half-width-m = {half:g}: expected at most the car's half-width, "
-            f"{0.5 * model.vehicle.width:g} m (vehicle row 'width')"
-        )
+    half = check_half_width(model, "--half-width-m", half)
     speeds = speeds_kmh / 3.6
     grid = ride_grid(model, v_min_m_s=float(speeds.min()))
+    rows, nbytes, seconds = map_estimate(
+        model.vehicle.L, half, args.dx_m, args.dy_m, speeds.size, 1, grid.size, worst=True
+    )
+    budget.check(
+        f"--dx-m = {args.dx_m:g}, --dy-m = {args.dy_m:g}, --speeds-kmh: {speeds.size} speeds",
+        nbytes,
+        seconds,
+        f"{rows:.4g} rows of the map",
+    )
     fr = floor_response(
         model, grid, track.by_name(args.spectrum), speeds, args.coherence, args.definition
     )
+    worst = worst_point(
+        fr, half, tol_m=args.tol_m, progress=progress.printer("railride map", "speeds")
+    )
     table = floor_map(fr, half, args.dx_m, args.dy_m)
-    worst = worst_point(fr, half, tol_m=args.tol_m)
     if args.out:
         write_csv_atomic(table, args.out)
         print(f"wrote {len(table)} rows to {args.out}")
@@ -542,23 +529,21 @@ def _cmd_map(args) -> int:
     return 0
 
 
+#: Unit of each ``chart --parameter``'s values, for the messages.
+_VALUE_UNIT = {"bending1.f_hz": "Hz", "bending1.zeta": ""}
+
+
 def _cmd_chart(args) -> int:
     from . import track
     from .charts import design_chart, minimum_frequency
-    from .studies import Evaluator, parse_speeds_kmh
+    from .studies import Evaluator
 
     speeds_kmh = args.speeds_kmh
-    text = args.values
-    try:
-        values = parse_speeds_kmh(text if ":" in text else text.split(","), "--values")
-    except ValueError:
-        raise ValueError(
-            f"--values = {text!r}: expected 'first:last:step' or a comma-separated list of "
-            "positive values (Hz for bending1.f_hz, - for bending1.zeta)"
-        ) from None
+    values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
     model = _build(args)
     if model.is_rigid or model.n_bending < 1:
-        raise ValueError("chart: the car body needs its first bending mode (drop --rigid)")
+        why = "drop --rigid" if args.rigid else "its modes file has none"
+        raise ValueError(f"chart: the car body needs its first bending mode ({why})")
     points = _parse_points(args.points, args.points_file, model.vehicle)
     base = Evaluator(
         model.vehicle,
@@ -568,7 +553,12 @@ def _cmd_chart(args) -> int:
         (args.coherence,),
         args.definition,
     )
-    chart = design_chart(base, args.parameter, values)
+    try:
+        chart = design_chart(
+            base, args.parameter, values, progress=progress.printer("railride chart", "values")
+        )
+    except budget.ResourceError as exc:  # name the option the user typed
+        raise budget.ResourceError(f"--values = {args.values!r}: {str(exc).split(': ', 1)[1]}")
     if args.out:
         write_csv_atomic(chart, args.out)
         print(f"wrote {len(chart)} rows to {args.out}")

@@ -28,13 +28,69 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
+from . import budget
 from . import track as trk
+from ._checks import ParameterError
 from .grid import FrequencyGrid
 from .model import BODY_PARTS, Model
 from .response import band_integrals_by_coherence, wheel_transfer
 from .ride import DEFINITIONS, PAPER_DEFINITION, ride_index_weight
 
-__all__ = ["FloorResponse", "floor_grid", "floor_map", "floor_response", "worst_point"]
+__all__ = [
+    "COARSE_M",
+    "FloorResponse",
+    "check_half_width",
+    "floor_grid",
+    "floor_map",
+    "floor_response",
+    "map_estimate",
+    "worst_point",
+]
+
+#: Default step of :func:`worst_point`'s coarse grid, m (a location tolerance above it widens
+#: the coarse grid to the tolerance).
+COARSE_M = 0.5
+#: Bytes per row of :func:`floor_map`'s table (coordinates, the quadratic form's intermediate
+#: (speed, point, coordinate) array, the DataFrame and its concatenation), an upper bound:
+#: ~110 B measured at 1e6 rows.
+MAP_BYTES_PER_ROW = 200
+#: Seconds per speed and frequency node of :func:`floor_response` (one core, quiet machine;
+#: 3.3 ms per speed measured on the 2264-node ride grid).
+RESPONSE_S_PER_SPEED_NODE = 2e-6
+#: Seconds per speed and coherence model of :func:`worst_point` (coarse grid and refinement).
+WORST_S_PER_SPEED = 0.01
+
+
+def check_half_width(model: Model, name: str, value: float) -> float:
+    """A floor half-width within the car's (vehicle row ``width``), for the library and the CLI.
+
+    Parameters
+    ----------
+    model : Model
+    name : str
+        The parameter or option named in the error.
+    value : float
+        Half-width, m.
+
+    Returns
+    -------
+    float
+        ``value``, m.
+
+    Raises
+    ------
+    ParameterError
+        Above half the car's width (or not a finite number).
+    """
+    half = 0.5 * model.vehicle.width
+    if not (isinstance(value, (int, float, np.floating)) and np.isfinite(value)) or (
+        value > half * (1 + 1e-12)
+    ):
+        raise ParameterError(
+            f"{name} = {value!r}: expected at most the car's half-width, {half:g} m "
+            "(vehicle row 'width')"
+        )
+    return float(value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,18 +144,19 @@ class FloorResponse:
 
         Raises
         ------
-        ValueError
-            For a position that is not finite or off the car body's length.
+        ParameterError
+            For a position that is not finite or off the floor (its length or half-width).
         """
         x, y = np.broadcast_arrays(np.asarray(x_m, dtype=float), np.asarray(y_m, dtype=float))
         x, y = x.ravel(), y.ravel()
         length = self.model.vehicle.L
-        bad = ~np.isfinite(x) | (x < 0) | (x > length) | ~np.isfinite(y)
+        half = 0.5 * self.model.vehicle.width * (1 + 1e-12)
+        bad = ~np.isfinite(x) | (x < 0) | (x > length) | ~np.isfinite(y) | (np.abs(y) > half)
         if np.any(bad):
             i = int(np.flatnonzero(bad)[0])
-            raise ValueError(
-                f"x_m, y_m = ({x[i]!r}, {y[i]!r}): expected finite positions on the floor, "
-                f"0 <= x <= L = {length:g} m"
+            raise ParameterError(
+                f"x_m, y_m = ({float(x[i])!r}, {float(y[i])!r}): expected finite positions on the floor, "
+                f"0 <= x <= L = {length:g} m, |y| <= width/2 = {0.5 * self.model.vehicle.width:g} m"
             )
         # a row is affine in y (roll and torsion lever arms): c(x, y) = a(x) + y b(x), so the
         # beam shapes are evaluated once per distinct x
@@ -109,6 +166,27 @@ class FloorResponse:
         b = (np.array([self.model.body_vector(u, 0.1, parts=self.parts) for u in ux]) - a) / 0.1
         out = a[inv][:, self.columns] + y[:, None] * b[inv][:, self.columns]
         return out / self.scale
+
+    def mean_square_at(self, coherence: str, i_speed: int, x_m: ArrayLike, y_m: ArrayLike):
+        """``c^T M c`` at floor points for one coherence model and one speed.
+
+        Parameters
+        ----------
+        coherence : str
+            A key of :attr:`moments`.
+        i_speed : int
+            Index into :attr:`speeds_m_s`.
+        x_m, y_m : array_like
+            Floor positions, m (broadcast against each other).
+
+        Returns
+        -------
+        ndarray (P,)
+            Weighted mean square, (m/s^2)^2.
+        """
+        c = self.rows(x_m, y_m)
+        m = self.moments[coherence][i_speed]
+        return np.maximum(np.einsum("pi,ij,pj->p", c, m, c, optimize=True), 0.0)
 
     def mean_square(self, x_m: ArrayLike, y_m: ArrayLike) -> dict[str, np.ndarray]:
         """``c^T M c`` at floor points for every speed.
@@ -201,6 +279,8 @@ def floor_response(
     ValueError
         For an unknown definition, or a grid that does not cover its band with its limits as
         panel edges.
+    railride.budget.ResourceError
+        For more speeds x frequencies than the time limit allows.
     """
     if definition not in DEFINITIONS:
         raise ValueError(f"definition = {definition!r}: expected one of {sorted(DEFINITIONS)}")
@@ -212,6 +292,13 @@ def floor_response(
                 f"grid: must cover {d.band_hz} Hz of {definition!r} with its limits as panel "
                 "edges (use railride.ride.ride_grid)"
             )
+    speeds = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
+    budget.check(
+        f"speeds_m_s ({speeds.size} speeds)",
+        0.0,
+        RESPONSE_S_PER_SPEED_NODE * speeds.size * grid.size,
+        f"{speeds.size} speeds x {grid.size} frequencies",
+    )
     columns, scale = _floor_columns(model, parts)
     r = columns.size
     unit = np.zeros((r, model.n_dof))
@@ -220,7 +307,6 @@ def floor_response(
     pairs = [(i, j) for i in range(r) for j in range(i + 1, r)]
     outputs.update({f"e{i}+e{j}": unit[i] + unit[j] for i, j in pairs})
     wt = wheel_transfer(model, grid.f_hz, outputs)
-    speeds = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
     ms = band_integrals_by_coherence(
         wt, grid, spectrum, speeds, coherence, weight=ride_index_weight(definition, grid.f_hz)
     )
@@ -268,9 +354,53 @@ def floor_grid(
     ):
         if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
             raise ValueError(f"{name} = {value!r}: expected a length > 0 m")
+    nx, ny = _grid_sizes(length_m, half_width_m, dx_m, dy_m)
+    return np.linspace(0.0, length_m, nx), np.linspace(-half_width_m, half_width_m, ny)
+
+
+def _grid_sizes(length_m: float, half_width_m: float, dx_m: float, dy_m: float):
+    """Nodes of :func:`floor_grid` along x and y (checked lengths > 0)."""
     nx = int(np.ceil(length_m / dx_m - 1e-9)) + 1
     ny = int(np.ceil(2 * half_width_m / dy_m - 1e-9)) + 1
-    return np.linspace(0.0, length_m, nx), np.linspace(-half_width_m, half_width_m, ny)
+    return nx, ny
+
+
+def map_estimate(
+    length_m: float,
+    half_width_m: float,
+    dx_m: float,
+    dy_m: float,
+    n_speeds: int,
+    n_coherences: int,
+    n_nodes: int = 0,
+    worst: bool = False,
+) -> tuple[int, float, float]:
+    """Rows, memory (bytes) and time (s) of a floor map (and its worst point).
+
+    Parameters
+    ----------
+    length_m, half_width_m, dx_m, dy_m : float
+        As for :func:`floor_grid`, m.
+    n_speeds, n_coherences : int
+        Speeds and coherence models.
+    n_nodes : int
+        Frequency nodes of :func:`floor_response` (0: the response is already computed).
+    worst : bool
+        Include :func:`worst_point`.
+
+    Returns
+    -------
+    (int, float, float)
+        Rows of the table, bytes (:data:`MAP_BYTES_PER_ROW`) and seconds (one core, quiet
+        machine: :data:`railride.budget.MAP_S_PER_ROW`, :data:`RESPONSE_S_PER_SPEED_NODE`,
+        :data:`WORST_S_PER_SPEED`).
+    """
+    nx, ny = _grid_sizes(length_m, half_width_m, dx_m, dy_m)
+    rows = nx * ny * n_speeds * n_coherences
+    seconds = budget.MAP_S_PER_ROW * rows + RESPONSE_S_PER_SPEED_NODE * n_speeds * n_nodes
+    if worst:
+        seconds += WORST_S_PER_SPEED * n_speeds * n_coherences
+    return rows, float(MAP_BYTES_PER_ROW * rows), seconds
 
 
 def _refine(fr: FloorResponse, coh: str, iv: int, box, tol_m: float, n: int = 9):
@@ -280,7 +410,7 @@ def _refine(fr: FloorResponse, coh: str, iv: int, box, tol_m: float, n: int = 9)
     while True:
         xs, ys = np.linspace(x0, x1, n), np.linspace(y0, y1, n)
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        ms = fr.mean_square(gx, gy)[coh][iv]
+        ms = fr.mean_square_at(coh, iv, gx, gy)  # this speed only (all speeds: O(Nv^2) overall)
         k = int(np.argmax(ms))
         best = max(best, (float(ms[k]), float(gx.ravel()[k]), float(gy.ravel()[k])))
         hx, hy = (x1 - x0) / (n - 1), (y1 - y0) / (n - 1)
@@ -294,9 +424,10 @@ def _refine(fr: FloorResponse, coh: str, iv: int, box, tol_m: float, n: int = 9)
 def worst_point(
     fr: FloorResponse,
     half_width_m: float,
-    coarse_m: float = 0.5,
+    coarse_m: float = COARSE_M,
     tol_m: float = 0.01,
     candidates: int = 4,
+    progress=None,
 ) -> pd.DataFrame:
     """The highest ride index on the floor for every speed and coherence model.
 
@@ -312,11 +443,13 @@ def worst_point(
     half_width_m : float
         Floor half-width, m.
     coarse_m : float
-        Step of the coarse grid, m.
+        Step of the coarse grid, m (widened to ``tol_m`` when that is larger).
     tol_m : float
-        Location tolerance, m (0 < tol_m <= coarse_m).
+        Location tolerance, m (> 0).
     candidates : int
         Local maxima refined.
+    progress : callable(done, total), optional
+        Called after every speed and coherence model (:mod:`railride.progress`).
 
     Returns
     -------
@@ -325,13 +458,24 @@ def worst_point(
 
     Raises
     ------
-    ValueError
-        For ``tol_m`` out of range (or a bad grid, :func:`floor_grid`).
+    ParameterError
+        For ``tol_m`` out of range, a half-width beyond the car's (or a bad grid,
+        :func:`floor_grid`).
+    railride.budget.ResourceError
+        For more speeds x coherence models than the time limit allows.
     """
     length = fr.model.vehicle.L
+    half_width_m = check_half_width(fr.model, "half_width_m", half_width_m)
+    if not (isinstance(tol_m, (int, float)) and np.isfinite(tol_m) and tol_m > 0):
+        raise ParameterError(f"tol_m = {tol_m!r}: expected a location tolerance > 0 m")
+    coarse_m = max(coarse_m, tol_m)
     xs, ys = floor_grid(length, half_width_m, coarse_m, coarse_m)
-    if not (isinstance(tol_m, (int, float)) and 0 < tol_m <= coarse_m):
-        raise ValueError(f"tol_m = {tol_m!r}: expected 0 < tol_m <= coarse_m = {coarse_m!r} m")
+    n_cases = fr.speeds_m_s.size * len(fr.moments)
+    budget.check(
+        f"worst_point: {fr.speeds_m_s.size} speeds x {len(fr.moments)} coherence models",
+        0.0,
+        WORST_S_PER_SPEED * n_cases,
+    )
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     coarse = fr.mean_square(gx, gy)
     d = DEFINITIONS[fr.definition]
@@ -364,6 +508,8 @@ def worst_point(
                 best = max(best, _refine(fr, coh, iv, box, tol_m))
             ms_best, x, y = best
             rows.append((coh, v, v * 3.6, x, y, float(d.from_mean_square(ms_best))))
+            if progress is not None:
+                progress(len(rows), n_cases)
     out = pd.DataFrame(rows, columns=["coherence", "v_m_s", "v_kmh", "x_m", "y_m", "index"])
     out["definition"] = fr.definition
     return out
@@ -387,7 +533,22 @@ def floor_map(
     -------
     DataFrame
         ``coherence, v_m_s, v_kmh, x_m, y_m, index, definition``.
+
+    Raises
+    ------
+    ParameterError
+        For a half-width beyond the car's or a bad step (:func:`floor_grid`).
+    railride.budget.ResourceError
+        For a table above the memory or time limit (:func:`map_estimate`), before it is built.
     """
+    half_width_m = check_half_width(fr.model, "half_width_m", half_width_m)
+    floor_grid(1.0, 1.0, dx_m, dy_m)  # the steps' checks, before they size anything
+    rows, nbytes, seconds = map_estimate(
+        fr.model.vehicle.L, half_width_m, dx_m, dy_m, fr.speeds_m_s.size, len(fr.moments)
+    )
+    budget.check(
+        f"dx_m = {dx_m:g}, dy_m = {dy_m:g}", nbytes, seconds, f"{rows:.4g} rows of the table"
+    )
     xs, ys = floor_grid(fr.model.vehicle.L, half_width_m, dx_m, dy_m)
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     values = fr.index(gx, gy)

@@ -338,8 +338,15 @@ def write_atomic(path: str | os.PathLike, fill: Callable[[str], None]) -> Path:
     return target
 
 
+#: Rows of a CSV written at a time by :func:`write_csv` (progress between blocks).
+CSV_BLOCK_ROWS = 100_000
+
+
 def write_csv(
-    frame: pd.DataFrame, path: str | os.PathLike, float_format: str = FLOAT_FORMAT
+    frame: pd.DataFrame,
+    path: str | os.PathLike,
+    float_format: str = FLOAT_FORMAT,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
     r"""``frame`` as CSV, atomically: no index, ``\n`` line ends.
 
@@ -351,6 +358,9 @@ def write_csv(
         The file to write.
     float_format : str
         ``printf`` format of the floats (``%.10g``: byte-identical reruns).
+    progress : callable(done, total), optional
+        Called after every :data:`CSV_BLOCK_ROWS` rows (:mod:`railride.progress`); the file
+        is the same bytes as one ``to_csv`` call.
 
     Returns
     -------
@@ -360,7 +370,17 @@ def write_csv(
 
     def fill(tmp: str) -> None:
         with open(tmp, "w", newline="") as handle:
-            frame.to_csv(handle, index=False, float_format=float_format, lineterminator="\n")
+            n = len(frame)
+            for k0 in range(0, max(n, 1), CSV_BLOCK_ROWS):
+                frame.iloc[k0 : k0 + CSV_BLOCK_ROWS].to_csv(
+                    handle,
+                    index=False,
+                    header=k0 == 0,
+                    float_format=float_format,
+                    lineterminator="\n",
+                )
+                if progress is not None:
+                    progress(min(k0 + CSV_BLOCK_ROWS, n), n)
 
     return write_atomic(path, fill)
 

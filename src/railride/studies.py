@@ -44,6 +44,7 @@ import numpy as np
 import pandas as pd
 
 from . import track as trk
+from ._checks import parse_speeds_kmh as _parse_speeds
 from .model import VARIANTS, Model, build_variant
 from .parameters import (
     FloorPoint,
@@ -72,8 +73,9 @@ __all__ = [
 ]
 
 
-class StudyError(ValueError):
-    """A study sheet is malformed or one of its scenarios is invalid."""
+class StudyError(ParameterError):
+    """A study sheet is malformed or one of its scenarios is invalid (a
+    :class:`railride._checks.ParameterError`)."""
 
 
 #: Values of a scenario's keys when neither the sheet's defaults nor the scenario give them.
@@ -94,7 +96,6 @@ _SCENARIO_KEYS = ("scenario", *DEFAULTS)
 _STUDY_KEYS = ("description", "defaults", "grid", "scenarios")
 _GRID_KEYS = ("max_panel_hz", "relative_panel", "order", "refine", "zeta_limit")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
-_MAX_SPEEDS = 100_000
 
 
 def _fail(where: str, key: str, value: object, expected: str) -> StudyError:
@@ -106,10 +107,14 @@ def parse_speeds_kmh(
 ) -> tuple[float, ...]:
     """Speeds from ``"first:last:step"`` (last included when on the step) or a list.
 
+    The one parser of :func:`railride._checks.parse_speeds_kmh` (the CLI's and the
+    workflow's), with the sheet's place in the message.
+
     Parameters
     ----------
     value : str, float or sequence of float
-        ``"first:last:step"`` in km/h, one speed or a list of speeds, km/h (0 < v <= 1000).
+        ``"first:last:step"`` in km/h, one speed or a list of speeds, km/h
+        (0 < v <= :data:`railride._checks.MAX_SPEED_KMH`).
     where : str
         What is being parsed, for the message.
 
@@ -123,31 +128,10 @@ def parse_speeds_kmh(
     StudyError
         For anything else (the message says what is expected).
     """
-    expected = (
-        "'first:last:step' with 0 < first <= last, step > 0, or a list of speeds 0 < v <= 1000 km/h"
-    )
     try:
-        if isinstance(value, str) and ":" in value:
-            first, last, step = (float(t) for t in value.split(":"))
-            if not (0 < first <= last and step > 0):
-                raise ValueError
-            count = math.floor((last - first) / step + 1e-9) + 1
-            if count > _MAX_SPEEDS:
-                raise ValueError
-            speeds = first + step * np.arange(count)
-        else:
-            items = value if isinstance(value, (list, tuple)) else [value]
-            if any(isinstance(v, bool) for v in items):
-                raise ValueError
-            speeds = np.array([float(v) for v in items])
-    except (TypeError, ValueError):
-        raise _fail(where, "speeds_kmh", value, expected) from None
-    if (
-        speeds.size == 0
-        or not np.all(np.isfinite(speeds))
-        or np.any((speeds <= 0) | (speeds > 1000))
-    ):
-        raise _fail(where, "speeds_kmh", value, expected)
+        speeds = _parse_speeds(value, "speeds_kmh")
+    except ParameterError as exc:
+        raise StudyError(f"{where}: {exc}") from None
     return tuple(float(v) for v in speeds)
 
 

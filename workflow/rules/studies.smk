@@ -25,7 +25,7 @@ STUDIES = {}
 for _name in STUDIES_CFG.get("sheets", []):
     _sheet = f"config/studies/{_name}.yaml"
     validate(yaml.safe_load(open(_sheet)), STUDY_SCHEMA)
-    STUDIES[_name] = _load_study(_sheet, check=False)
+    STUDIES[_name] = _load_study(_sheet)  # every scenario's files, keys and values: before any job
 SENSITIVITY_SHEET = STUDIES_CFG.get("sensitivity")
 if SENSITIVITY_SHEET:
     validate(

@@ -15,7 +15,7 @@ properties:
   speeds_kmh:
     type: array
     minItems: 1
-    items: {type: number, exclusiveMinimum: 0, maximum: 1000}
+    items: {type: number, exclusiveMinimum: 0, maximum: 600}
   coherence: {enum: [correlated, uncorrelated, partial]}
   point_names:
     type: array

@@ -36,7 +36,7 @@ $defs:
           - {type: string, pattern: "^[0-9.]+:[0-9.]+:[0-9.]+$"}
           - type: array
             minItems: 1
-            items: {type: number, exclusiveMinimum: 0, maximum: 1000}
+            items: {type: number, exclusiveMinimum: 0, maximum: 600}
       definition: {enum: [band_rms_4_20, band_ms_4_20, wb_rms, wb_rms_iso, wb_rms_full, wb_rms_4_20, nmvz]}
       body: {enum: [flexible, rigid, rigid_no_roll, bending_only]}
       set: {$ref: "#/$defs/numbers"}
