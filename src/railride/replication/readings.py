@@ -44,6 +44,7 @@ import numpy as np
 
 from .. import comfort
 from .. import track as trk
+from .._checks import ParameterError, check_instance, check_number
 from ..grid import FrequencyGrid
 from ..parameters import FloorPoint, Vehicle, with_overrides
 from .context import V_WORST
@@ -260,21 +261,21 @@ class Reading(tuple):
 
     Raises
     ------
-    ValueError
-        For an unknown factor or level, or the wrong number of levels.
+    railride._checks.ParameterError
+        For an unknown factor or level, or the wrong number of levels (a ``ValueError``).
     """
 
     def __new__(cls, values: Iterable[str] = (), **levels: str):
         vals = list(values) if values else [levels.pop(f, FACTORS[f][0]) for f in FACTORS]
         if levels:
-            raise ValueError(
+            raise ParameterError(
                 f"reading: unknown factor(s) {sorted(levels)}; factors {list(FACTORS)}"
             )
         if len(vals) != len(FACTORS):
-            raise ValueError(f"reading: {len(vals)} levels given, expected {len(FACTORS)}")
+            raise ParameterError(f"reading: {len(vals)} levels given, expected {len(FACTORS)}")
         for f, v in zip(FACTORS, vals):
             if v not in FACTORS[f]:
-                raise ValueError(f"reading: {f} = {v!r}: expected one of {FACTORS[f]}")
+                raise ParameterError(f"reading: {f} = {v!r}: expected one of {FACTORS[f]}")
         return super().__new__(cls, vals)
 
     def __getattr__(self, name):
@@ -403,7 +404,16 @@ def reading_vehicle(base: Vehicle, reading: Reading) -> Vehicle:
     Returns
     -------
     Vehicle
+
+    Raises
+    ------
+    railride._checks.ParameterTypeError
+        For a ``base`` or ``reading`` of the wrong type.
     """
+    check_instance("base", base, Vehicle, "a railride.parameters.Vehicle (load_vehicle)")
+    check_instance(
+        "reading", reading, Reading, "a Reading (e.g. DEFAULT_READING, or parse_reading('default'))"
+    )
     b = float(reading.value("arm_b_m"))
     changes = {"bs": b, "bp": b, "bending_mass_ratio": float(reading.value("bending_mass_ratio"))}
     if b > 0.5 * base.width:
@@ -433,7 +443,19 @@ def reading_points(
     Returns
     -------
     dict of str to FloorPoint
+
+    Raises
+    ------
+    railride._checks.ParameterError
+        For arguments of the wrong type (a ``ParameterTypeError``) or a length <= 0.
     """
+    check_instance("base", base, dict, "a dict of str to FloorPoint (load_points)")
+    for name, p in base.items():
+        check_instance(f"base[{name!r}]", p, FloorPoint, "a railride.parameters.FloorPoint")
+    check_number("vehicle_length_m", vehicle_length_m, 0.0, unit="m", open_lo=True)
+    check_instance(
+        "reading", reading, Reading, "a Reading (e.g. DEFAULT_READING, or parse_reading('default'))"
+    )
     y = float(reading.value("y_side_m"))
     pts = {k: replace(p, y_m=math.copysign(y, p.y_m)) if p.y_m != 0 else p for k, p in base.items()}
     return mirrored_points(pts, vehicle_length_m) if reading.direction == "trailing" else pts

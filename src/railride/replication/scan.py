@@ -20,6 +20,7 @@ import pandas as pd
 from numpy.typing import ArrayLike
 
 from .. import track as trk
+from .._checks import ParameterError, check_instance
 from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
 from .claims import judge, load_claims, paper_values
@@ -353,13 +354,41 @@ def read_scan(path: str | Path) -> pd.DataFrame:
     Returns
     -------
     DataFrame
+
+    Raises
+    ------
+    railride._checks.ParameterError
+        For a CSV that is not a scan (a vehicle file, say): the missing columns named.
     """
-    return pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
+    frame = pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
+    _check_scan(frame, f"read_scan({str(path)!r})")
+    return frame
+
+
+#: Columns every scan table has (besides the factors), read by :func:`scores`.
+SCAN_COLUMNS = ("reading", "role", "pass", "error")
+
+
+def _check_scan(frame: object, where: str) -> None:
+    check_instance(where, frame, pd.DataFrame, "a scan table (pandas DataFrame)")
+    missing = [c for c in (*SCAN_COLUMNS, *FACTORS) if c not in frame.columns]
+    if missing:
+        raise ParameterError(
+            f"{where}: not a scan table: columns {missing} missing (a scan has "
+            f"{', '.join((*SCAN_COLUMNS, *FACTORS))})"
+        )
 
 
 def scores(scan_frame: pd.DataFrame) -> pd.DataFrame:
     """Per reading: independent claims passed, identification claims passed, the largest
-    relative error of the identification claims, and the factor levels; ranked."""
+    relative error of the identification claims, and the factor levels; ranked.
+
+    Raises
+    ------
+    railride._checks.ParameterError
+        For a table without the scan's columns (not ``KeyError``).
+    """
+    _check_scan(scan_frame, "scan_frame")
     g = scan_frame.groupby("reading")
     ind = scan_frame[scan_frame.role == "check"].groupby("reading")["pass"].sum()
     ide = scan_frame[scan_frame.role == "identification"].groupby("reading")
