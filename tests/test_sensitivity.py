@@ -174,3 +174,25 @@ def test_bad_design_and_values():
         indices(t, np.ones(3), ["ks"])
     with pytest.raises(ValueError, match="finite"):
         indices(t, np.full(len(t), np.nan), ["ks"])
+
+
+@pytest.mark.parametrize(
+    "key, value, error, match",
+    [
+        # 2^24 x 14 = 2.3e8 scenarios (~300 GB, ~1e3 CPU-h): refused when the sheet loads (Snakefile)
+        ("n", 2**24, "ResourceError", r"n = 16777216: needs about .*234881024 scenarios"),
+        ("speeds_kmh", [300.0, 650.0], "ParameterError", r"speeds_kmh = \[300.0, 650.0\].*600 km/h"),
+    ],
+)  # fmt: skip
+def test_sheet_sizes_and_speeds_are_refused_at_load(tmp_path, key, value, error, match):
+    from railride import budget
+    from railride._checks import ParameterError
+
+    data = yaml.safe_load(SHEET.read_text()) | {key: value}
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(
+        {"ResourceError": budget.ResourceError, "ParameterError": ParameterError}[error],
+        match=match,
+    ):
+        load_sheet(path)

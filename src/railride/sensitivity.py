@@ -22,6 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from . import budget
+from ._checks import ParameterError
+from ._checks import parse_speeds_kmh as _parse_speeds
+
 __all__ = [
     "ISHIGAMI",
     "ParameterRange",
@@ -32,7 +36,38 @@ __all__ = [
     "load_sheet",
     "parse_ranges",
     "shard",
+    "study_estimate",
 ]
+
+#: CPU seconds per scenario of a sensitivity shard at 3 speeds (the worst of 6 points): 11 ms
+#: measured (benchmarks/README.md, 14,336 scenarios in 154-160 s), with a margin.
+S_PER_SCENARIO = 0.015
+
+
+def study_estimate(n: int, d: int, n_resamples: int, n_speeds: int = 3) -> tuple[float, float]:
+    """Memory (bytes) and CPU time (s) of a Saltelli study of ``n (d + 2)`` scenarios.
+
+    Parameters
+    ----------
+    n : int
+        Base sample size.
+    d : int
+        Parameters.
+    n_resamples : int
+        Bootstrap resamples of :func:`indices`.
+    n_speeds : int
+        Speeds per scenario.
+
+    Returns
+    -------
+    (float, float)
+        Bytes (the design table, its results and the bootstrap's resampled indices) and
+        seconds of CPU (:data:`S_PER_SCENARIO`; the shards share it between cores).
+    """
+    scenarios = n * (d + 2)
+    nbytes = scenarios * (8.0 * (d + 3) + 80.0) + 16.0 * n * n_resamples
+    return nbytes, S_PER_SCENARIO * scenarios * n_speeds / 3.0
+
 
 #: Closed-form Sobol indices of the Ishigami function, a = 7, b = 0.1 (Ishigami & Homma 1990;
 #: Saltelli et al., Global Sensitivity Analysis: The Primer, 2008): (S1, ST) per input.
@@ -257,10 +292,12 @@ def load_sheet(path: str | os.PathLike[str]) -> SensitivitySheet:
             f"{where}: definition = {data['definition']!r}: expected one of {sorted(DEFINITIONS)}"
         )
     speeds = data["speeds_kmh"]
-    if not speeds or not all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) and 0 < v <= 1000 for v in speeds
-    ):
-        raise ValueError(f"{where}: speeds_kmh = {speeds!r}: expected speeds 0 < v <= 1000 km/h")
+    try:
+        speeds = _parse_speeds(speeds, "speeds_kmh") if isinstance(speeds, list) else None
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: {exc}") from None
+    if speeds is None:
+        raise ParameterError(f"{where}: speeds_kmh = {data['speeds_kmh']!r}: expected a list")
     if not 0 < data["confidence"] < 1 or data["n_resamples"] < 10:
         raise ValueError(
             f"{where}: confidence = {data['confidence']!r}, n_resamples = {data['n_resamples']!r}: "
@@ -270,6 +307,13 @@ def load_sheet(path: str | os.PathLike[str]) -> SensitivitySheet:
         ranges = parse_ranges(data["parameters"])
     except ValueError as exc:
         raise ValueError(f"{where}: {exc}") from None
+    nbytes, seconds = study_estimate(data["n"], len(ranges), data["n_resamples"], len(speeds))
+    budget.check(
+        f"{where}: n = {data['n']}",
+        nbytes,
+        seconds,
+        f"{data['n'] * (len(ranges) + 2)} scenarios, {data['n_resamples']} resamples",
+    )
     return SensitivitySheet(
         n=data["n"],
         seed=data["seed"],
@@ -321,6 +365,7 @@ def design(ranges: Sequence[ParameterRange], n: int, seed: int = 0) -> pd.DataFr
     d = len(ranges)
     if d < 1:
         raise ValueError("ranges: expected at least one parameter")
+    budget.check(f"n = {n}", study_estimate(n, d, 0)[0], 0.0, f"{n * (d + 2)} scenarios")
     u = qmc.Sobol(d=2 * d, scramble=True, seed=seed, bits=64).random(n)
     low = np.array([r.low for r in ranges])
     high = np.array([r.high for r in ranges])
