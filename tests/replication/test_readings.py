@@ -522,3 +522,13 @@ def test_the_workflow_at_the_default_reading_reproduces_the_scan(bank, tmp_path)
                 np.testing.assert_allclose(values, expected, rtol=1e-8, err_msg=(body, coh, p))
                 compared += values.size
     assert compared == 4 * 3 * 6 * ctx.speeds_m_s.size
+
+
+def test_scan_reports_progress_per_reading(bank):
+    # the one progress library (railride.progress) takes this callback; the rows are the same
+    seen = []
+    part = S.scan(
+        bank, CLAIMS, REDUCED[:2], progress=lambda done, total: seen.append((done, total))
+    )
+    assert seen == [(1, 2), (2, 2)]
+    assert set(part["reading"]) == {0, 1}

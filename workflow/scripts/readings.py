@@ -16,6 +16,7 @@ import numpy as np
 
 matplotlib.use("Agg")
 
+from railride import progress
 from railride.parameters import load_points, load_vehicle
 from railride.replication import bank as B
 from railride.replication import plots as P
@@ -30,7 +31,7 @@ vehicle = load_vehicle(sm.input.vehicle, sm.input.modes)
 bank = B.Bank(vehicle, load_points(sm.input.points, vehicle))
 claims = load_claims(sm.input.claims)
 memo = S._Memo()
-scan = S.scan(bank, claims, memo=memo)
+scan = S.scan(bank, claims, memo=memo, progress=progress.printer("readings scan", "readings"))
 scores = S.scores(scan)
 verdicts = S.verdict_classes(scan)
 default, info = S.choose_default(scan)

@@ -303,6 +303,7 @@ def scan(
     claims: pd.DataFrame | None = None,
     readings: Sequence[Reading] | None = None,
     memo: _Memo | None = None,
+    progress=None,
 ) -> pd.DataFrame:
     """Every claim in every reading.
 
@@ -316,6 +317,8 @@ def scan(
         The readings (default: :func:`all_readings`).
     memo : _Memo, optional
         Claim values shared between readings that agree on the factors a claim depends on.
+    progress : callable(done, total), optional
+        Called after every reading (:mod:`railride.progress`).
 
     Returns
     -------
@@ -340,6 +343,8 @@ def scan(
             cols["role"].append(role[row["id"]])
             for c in ("id", "value", "pass", "error"):
                 cols[c].append(row[c])
+        if progress is not None:
+            progress(k + 1, len(readings))
     return pd.DataFrame(cols)
 
 
