@@ -54,6 +54,8 @@ BAD_ARGS = {
     "point y inf": (["psd", "--points", "20,inf"], ["'20,inf'", "y_m = inf"]),
     "point y nan": (["sweep", "--points", "20,nan"], ["'20,nan'", "y_m = nan"]),
     "point x -1": (["sweep", "--points=-1,0"], ["'-1,0'", "x = -1 m"]),
+    # with a space: a value, not an option (argparse said "expected one argument")
+    "point x -1 spaced": (["psd", "--points", "-1,0"], ["--points item '-1,0'", "x = -1 m"]),
     "point x,y,z": (["psd", "--points", "1,2,3"], ["'1,2,3'", "'x,y' in m"]),
     "no points": (["psd", "--points", ";"], ["--points = ';'", "at least one point"]),
     "points file on a shorter car": (

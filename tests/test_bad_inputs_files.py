@@ -134,6 +134,25 @@ def test_unreadable_vehicle_file(tmp_path, content, words):
     assert str(path) in str(err.value) and all(w in str(err.value) for w in words)
 
 
+def test_a_duplicated_column_is_refused(tmp_path):
+    # Before, pandas renamed the second 'value' to 'value.1' and the first was read silently,
+    # even where the two disagreed (here mc = 16900 vs 99999).
+    lines = VEHICLE_CSV.read_text().splitlines()
+    rows = [lines[0].replace("value,", "value,value,", 1)]
+    rows += [
+        x.replace(",", ",99999,", 1) if x.startswith("mc,") else _second_value(x) for x in lines[1:]
+    ]
+    path = tmp_path / "v.csv"
+    path.write_text("\n".join(rows) + "\n")
+    with pytest.raises(ParameterError, match=r"column\(s\) \['value'\] appear more than once"):
+        load_vehicle(path)
+
+
+def _second_value(line: str) -> str:
+    symbol, value, rest = line.split(",", 2)
+    return f"{symbol},{value},{value},{rest}"
+
+
 def test_vehicle_path_is_a_directory(tmp_path):
     with pytest.raises(ParameterError, match="is a directory"):
         load_vehicle(tmp_path)

@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -68,7 +69,16 @@ def write_csv_atomic(
 
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors as one line (``railride psd: error: ...``), exit status 2."""
+    """Usage errors as one line (``railride psd: error: ...``), exit status 2.
+
+    A value starting with ``-`` and a digit (``--points '-1,0'``, a point at x = -1 m) is a
+    value, not an option: argparse's own test knows only plain negative numbers, and said
+    "expected one argument" (no option of railride starts with a digit).
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
@@ -489,6 +499,11 @@ def _cmd_map(args) -> int:
     from .floormap import check_half_width, floor_map, floor_response, map_estimate, worst_point
     from .ride import DEFINITIONS, ride_grid
 
+    if args.points_file:  # parsed, but a map covers the whole floor: say so, not ignore it
+        raise ValueError(
+            f"--points-file = {args.points_file!r}: map uses no named points (it covers the "
+            "whole floor); drop the option"
+        )
     speeds_kmh = args.speeds_kmh
     model = _build(args)
     half = 0.5 * model.vehicle.width if args.half_width_m is None else args.half_width_m
@@ -983,7 +998,7 @@ def main(argv: list[str] | None = None) -> int:
     io.raise_on_sigterm()  # SIGTERM, like Ctrl-C, removes the temporary file being written
     try:
         _check_outputs(args)
-        if command in ("psd", "sweep", "simulate", "map", "chart") and not args.points_file:
+        if command in ("psd", "sweep", "simulate", "chart") and not args.points_file:
             default = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
             args.points_file = str(default) if default.is_file() else None
         with budget.limits(args.max_memory_gb, args.max_minutes):

@@ -34,6 +34,7 @@ row, parameter, the value found and what was expected.
 
 from __future__ import annotations
 
+import csv
 import math
 import numbers
 from collections.abc import Mapping
@@ -709,12 +710,29 @@ def _read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
     except (ValueError, OSError, UnicodeDecodeError) as exc:  # pandas: ParserError et al.
         raise ParameterError(f"{path}: not a readable CSV table ({exc})") from None
     table.columns = [str(c).strip() for c in table.columns]
+    _check_unique_header(path)
     missing = [c for c in required if c not in table.columns]
     if missing:
         raise ParameterError(
             f"{path}: missing column(s) {missing}; expected columns {list(required)}"
         )
     return table
+
+
+def _check_unique_header(path: Path) -> None:
+    """Refuse a header naming a column twice (pandas would rename the second ``value.1`` and
+    the first would be read silently, even where the two disagree)."""
+    try:
+        with open(path, newline="") as handle:
+            header = [c.strip() for c in next(csv.reader(handle), [])]
+    except (OSError, UnicodeDecodeError, csv.Error):
+        return  # pandas has read it; nothing more to say here
+    twice = sorted({c for c in header if header.count(c) > 1})
+    if twice:
+        raise ParameterError(
+            f"{path}: column(s) {twice} appear more than once in the header; expected each "
+            "column once"
+        )
 
 
 def _number(path: Path, what: str, text: str) -> float:
