@@ -132,6 +132,30 @@ def test_tables_use_the_conventions(explorer, points):
         assert set(table.columns) <= known, set(table.columns) - known
 
 
+def test_psd_export_follows_the_chosen_coherence_model(explorer, vehicle, points):
+    # The class of bug: an export that ignores one of the page's choices (a mutant whose PSD
+    # export always used one coherence model survived). Oracle: railride.response.output_psd
+    # of the flexible car's frequency response at point A, computed here without the
+    # explorer, for each coherence model; the three models differ by O(1) at the low
+    # frequencies, far above the 1e-9 allowed for the two evaluation orders' round-off.
+    from railride.response import output_psd, wheel_transfer
+
+    res = explorer.evaluate({}, points["A"])
+    model = build_model(vehicle)
+    a = points["A"]
+    exported = {}
+    for coh in trk.COHERENCE_MODELS:
+        table = psd_table({"file": res}, 83.0, coh)
+        part = table[table["body"] == "flexible"]
+        f = part["f_hz"].to_numpy()
+        wt = wheel_transfer(model, f, {"A": model.body_vector(a.x_m, a.y_m)})
+        ref = output_psd(wt, trk.by_name(res.spectrum), 83.0, coh)[:, 0]
+        np.testing.assert_allclose(part["psd_m2_s4_per_hz"].to_numpy(), ref, rtol=1e-9)
+        assert set(part["coherence"]) == {coh}
+        exported[coh] = part["psd_m2_s4_per_hz"].to_numpy()
+    assert np.max(np.abs(exported["correlated"] / exported["uncorrelated"] - 1)) > 0.1
+
+
 def test_a_design_change_reaches_the_page_in_one_bundle(explorer):
     """Bokeh sends every changed property as a message of its own, and the page repaints
     between them (benchmarks/README.md): a ks change must change the bundle (all plot and

@@ -200,3 +200,22 @@ def test_moved_point_is_evaluated_where_moved(vehicle):
         np.array([200.0, 250.0, 300.0]) / 3.6,
     )
     np.testing.assert_allclose(f["index"].to_numpy(), ref["index"].to_numpy(), rtol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "change", [{"Lc": 12.75}, {"L": 25.0, "Lc": 12.5, "Lf": 21.5}, {"bending1.f_hz": 11.0}]
+)
+def test_a_reused_evaluator_equals_a_fresh_one_for_every_design(vehicle, points, change):
+    # The class of bug: a cache keyed on fewer parameters than it depends on (a mutant whose
+    # floor-row cache ignored Lc survived every test). Oracle: an Evaluator that has already
+    # evaluated the nominal design must give, for a design changing a geometry or a mode
+    # parameter, exactly what a fresh Evaluator (empty cache) gives, and that value must
+    # differ from the nominal one (so the test can see a stale row).
+    speeds = np.array([70.0, 90.0])
+    args = (vehicle, points, track.fra_class(6), speeds, ("partial",))
+    shared = Evaluator(*args)
+    nominal = shared.indices()
+    reused = shared.indices(change)
+    fresh = Evaluator(*args).indices(change)
+    np.testing.assert_array_equal(reused, fresh)
+    assert np.max(np.abs(fresh / nominal - 1)) > 1e-3

@@ -25,7 +25,8 @@ STUDIES = {}
 for _name in STUDIES_CFG.get("sheets", []):
     _sheet = f"config/studies/{_name}.yaml"
     validate(yaml.safe_load(open(_sheet)), STUDY_SCHEMA)
-    STUDIES[_name] = _load_study(_sheet)  # every scenario's files, keys and values: before any job
+    # every scenario's files, keys and values, checked before any job runs
+    STUDIES[_name] = _load_study(_sheet)
 SENSITIVITY_SHEET = STUDIES_CFG.get("sensitivity")
 if SENSITIVITY_SHEET:
     validate(
