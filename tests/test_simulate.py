@@ -566,3 +566,35 @@ def test_cli_simulate_by_duration_alone(tmp_path):
     frame = pd.read_csv(out)
     assert len(frame) == 2500
     assert frame.t_s.max() == pytest.approx(25.0 - 1 / 100, rel=1e-12)
+
+
+def test_ms_variance_random_phase_against_its_derivation_and_a_seeded_simulation():
+    # This helper sets the record lengths and standard errors of the statistical tests above,
+    # so it is checked itself (a helper setting a test's tolerance was never checked).
+    # Oracle 1, closed form: two sums of harmonics f_k = k/T with amplitudes A_k, B_k and
+    # independent uniform phases have, over one period, ms = sum (A^2 + B^2)/2 +
+    # sum A B cos(theta_k), so var(ms) = sum A^2 B^2 / 2; with G df = amplitude^2 / 2 on the
+    # grid df = 1/T (zero at both ends: the trapezoid is the plain sum) the helper must give
+    # it to round-off (1e-12). Oracle 2, the same in the time domain: 20,000 seeded draws of
+    # both phase sets, ms from 64 samples per period (exact below Nyquist). The sample
+    # variance's relative standard error is sqrt((kurtosis - 1) / M) <= 0.01 (kurtosis of
+    # the near-Gaussian sum about 3); the band 0.06 is 6 sigma: false-failure probability
+    # for a random seed < 1e-8.
+    t_rec, k = 2.0, np.arange(1, 13)
+    amp_a, amp_b = 1.0 / k, np.sqrt(k) / 5.0
+    f = np.arange(0, k.size + 2) / t_rec
+    ga = np.zeros(f.size)
+    gb = np.zeros(f.size)
+    ga[1:-1], gb[1:-1] = amp_a**2 / 2 * t_rec, amp_b**2 / 2 * t_rec
+    var = float(simulate.ms_variance_random_phase(f, ga, gb, t_rec))
+    assert var == pytest.approx(np.sum(amp_a**2 * amp_b**2) / 2, rel=1e-12)
+    rng = np.random.default_rng(20261219)
+    draws, n = 20_000, 64
+    t = np.arange(n) * t_rec / n
+    wt = 2 * np.pi * np.outer(k / t_rec, t)  # (K, N)
+    pa, pb = rng.uniform(0, 2 * np.pi, (2, draws, k.size, 1))
+    y = np.einsum("k,mkn->mn", amp_a, np.cos(wt + pa)) + np.einsum(
+        "k,mkn->mn", amp_b, np.cos(wt + pb)
+    )
+    ms = np.mean(y**2, axis=1)
+    assert abs(np.var(ms, ddof=1) / var - 1) < 0.06
