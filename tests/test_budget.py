@@ -131,6 +131,7 @@ def test_progress_can_be_silenced(monkeypatch):
         (["chart", "--values", "6:16:0.0001"], ["--values = '6:16:0.0001': 100001 values"]),
         (["chart", "--values", "6:16:0.001", "--speeds-kmh", "90:396:1"], ["would take about"]),
         (["chart", "--rigid"], ["first bending mode (drop --rigid)"]),
+        (["chart", "--n-bending", "0"], ["first bending mode (drop --n-bending 0)"]),
         (["map", "--points-file", "p.csv"], ["--points-file = 'p.csv': map uses no named points"]),
         (["sweep", "--speeds-kmh", "90:650:10"], ["--speeds-kmh = '90:650:10'", "<= 600 km/h"]),
     ],

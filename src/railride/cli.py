@@ -557,7 +557,13 @@ def _cmd_chart(args) -> int:
     values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
     model = _build(args)
     if model.is_rigid or model.n_bending < 1:
-        why = "drop --rigid" if args.rigid else "its modes file has none"
+        why = (
+            "drop --rigid"
+            if args.rigid
+            else "drop --n-bending 0"
+            if args.n_bending == 0
+            else "its modes file has none"
+        )
         raise ValueError(f"chart: the car body needs its first bending mode ({why})")
     points = _parse_points(args.points, args.points_file, model.vehicle)
     base = Evaluator(
