@@ -68,6 +68,7 @@ CASES = {
     "fig05 speed nan": ("fig05.speeds_kmh", [180.0, math.nan], ["'fig05.speeds_kmh[1]' = nan"]),
     "mode mark inf": ("mode_marks", [{"f_hz": math.inf, "label": "x"}], ["'mode_marks[0].f_hz' = inf"]),
     "step 1e-6": ("ride.speeds.step_m_s", 1e-6, ["'ride.speeds.step_m_s' = 1e-06", "85000002 speeds", "at most 100000"]),
+    "speed above 600 km/h": ("ride.speeds.max_m_s", 169.0, ["'ride.speeds.max_m_s' = 169.0", "<= 166.667 m/s (600 km/h"]),
     "speeds min > max": ("ride.speeds.min_m_s", 120.0, ["'ride.speeds.min_m_s' = 120.0", "< ride.speeds.max_m_s = 110.0"]),
     "psd band reversed": ("psd.f_min_hz", 30.0, ["'psd.f_min_hz' = 30.0", "< psd.f_max_hz = 25.0"]),
     "fig09 band empty": ("fig09.f_min_hz", 100.0, ["'fig09.f_min_hz' = 100.0", "< fig09.f_max_hz"]),

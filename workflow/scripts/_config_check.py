@@ -72,12 +72,29 @@ def _max_speeds() -> int:
     return MAX_SPEEDS
 
 
+def _max_speed_m_s() -> float:
+    """The engine's speed limit (railride._checks.MAX_SPEED_M_S; 600 km/h without railride)."""
+    try:
+        from railride._checks import MAX_SPEED_M_S
+    except ImportError:
+        return 600.0 / 3.6
+    return MAX_SPEED_M_S
+
+
 def _sweep_speeds(config: Mapping) -> list[float]:
     """The speeds of the ride sweeps (m/s), as railride.ride.speed_grid makes them."""
     s = config["ride"]["speeds"]
     lo, hi, step = s["min_m_s"], s["max_m_s"], s["step_m_s"]
     if not lo < hi:
         raise _fail("ride.speeds.min_m_s", lo, f"expected < ride.speeds.max_m_s = {hi!r} (m/s)")
+    v_max = _max_speed_m_s()
+    for key, v in (("max_m_s", hi), *((f"include_m_s[{i}]", x) for i, x in enumerate(s.get("include_m_s", [])))):  # fmt: skip
+        if v > v_max:
+            raise _fail(
+                f"ride.speeds.{key}",
+                v,
+                f"expected <= {v_max:.6g} m/s ({v_max * 3.6:g} km/h, the engine's limit)",
+            )
     count = math.floor((hi - lo) / step + 1e-9) + 1 + len(s.get("include_m_s", []))
     cap = _max_speeds()
     if count > cap:
