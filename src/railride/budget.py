@@ -108,9 +108,14 @@ def limits(max_memory_gb: float | None = None, max_minutes: float | None = None)
     Parameters
     ----------
     max_memory_gb : float, optional
-        Memory limit, GB (> 0); None: keep the one in force.
+        Memory limit (> 0), unit GB = 1e9 bytes; None: keep the one in force.
     max_minutes : float, optional
-        Time limit, minutes (> 0); None: keep the one in force.
+        Time limit (> 0), unit minute = 60 s; None: keep the one in force.
+
+    Returns
+    -------
+    context manager
+        The limits hold inside its ``with`` block.
 
     Raises
     ------
@@ -141,7 +146,7 @@ def format_bytes(n: float) -> str:
     Parameters
     ----------
     n : float
-        Bytes.
+        A count of bytes.
 
     Returns
     -------
@@ -159,7 +164,7 @@ def format_seconds(s: float) -> str:
     Parameters
     ----------
     s : float
-        Seconds.
+        Duration, s.
 
     Returns
     -------
@@ -179,7 +184,7 @@ def check(what: str, nbytes: float, seconds: float = 0.0, sizes: str = "") -> No
     what : str
         The parameter(s) and value(s) that set the size, e.g. ``"record_s = 1e+09"``.
     nbytes : float
-        Estimated memory, bytes.
+        Estimated memory, a count of bytes.
     seconds : float
         Estimated time, s (one core, quiet machine).
     sizes : str

@@ -19,7 +19,7 @@ Each value costs one model, one grid and one frequency response for all speeds
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -108,7 +108,7 @@ def design_chart(
     parameter: str,
     values: Sequence[float],
     fixed: Mapping[str, float] | None = None,
-    progress=None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
     """The chart's data: every value of ``parameter`` x every speed x coherence model.
 

@@ -21,7 +21,7 @@ at every ``x``: the worst point of a floor of half-width ``w`` always lies on a 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -167,7 +167,9 @@ class FloorResponse:
         out = a[inv][:, self.columns] + y[:, None] * b[inv][:, self.columns]
         return out / self.scale
 
-    def mean_square_at(self, coherence: str, i_speed: int, x_m: ArrayLike, y_m: ArrayLike):
+    def mean_square_at(
+        self, coherence: str, i_speed: int, x_m: ArrayLike, y_m: ArrayLike
+    ) -> np.ndarray:
         """``c^T M c`` at floor points for one coherence model and one speed.
 
         Parameters
@@ -427,7 +429,7 @@ def worst_point(
     coarse_m: float = COARSE_M,
     tol_m: float = 0.01,
     candidates: int = 4,
-    progress=None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
     """The highest ride index on the floor for every speed and coherence model.
 

@@ -50,7 +50,7 @@ class Progress:
     min_seconds : float
         Show nothing until this much time (s) has passed.
     clock : callable, optional
-        Seconds, monotonic (default :func:`time.monotonic`; tests give their own).
+        A monotonic clock in s (default :func:`time.monotonic`; tests give their own).
     """
 
     def __init__(
@@ -170,10 +170,16 @@ def iterate(
     Parameters
     ----------
     items : iterable
-    label, unit, stream, min_seconds
-        As for :class:`Progress`.
+    label : str
+        What runs.
     total : int
         Number of items.
+    unit : str
+        The items' name.
+    stream : file, optional
+        Default standard error.
+    min_seconds : float
+        Silent for runs shorter than this, s.
 
     Yields
     ------

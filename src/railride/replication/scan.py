@@ -11,7 +11,7 @@ claim over all readings, :func:`y_scan` scans the side-wall y continuously.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -303,7 +303,7 @@ def scan(
     claims: pd.DataFrame | None = None,
     readings: Sequence[Reading] | None = None,
     memo: _Memo | None = None,
-    progress=None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
     """Every claim in every reading.
 
