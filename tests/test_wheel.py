@@ -23,6 +23,7 @@ import sys
 import sysconfig
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -136,3 +137,55 @@ def test_wheel_cli_modes_psd_sweep_outside_the_checkout(installed):
     )
     sweep = pd.read_csv(installed["work"] / "sweep.csv")
     assert sorted(sweep["v_kmh"]) == [270, 300] and (sweep["index"] > 0).all()
+
+
+def test_wheel_sweeps_the_shipped_fe_car_from_uff_and_equipment(installed):
+    """The example FE car body ships (its UFF mode set included) and sweeps from the fresh
+    install; oracle: the same command in the checkout (print precision)."""
+    from railride import cli
+
+    files = {
+        key: _railride(installed, "data", f"vehicles/fe_car{suffix}").strip()
+        for key, suffix in (
+            ("vehicle", ".csv"),
+            ("modes", "_modes.unv"),
+            ("equipment", "_equipment.csv"),
+        )
+    }
+    tail = ["--points", "A;E", "--speeds-kmh", "300", "--out"]
+    _railride(
+        installed,
+        "sweep",
+        *(a for k, v in files.items() for a in (f"--{k}", v)),
+        *tail,
+        "sweep.csv",
+    )
+    got = pd.read_csv(installed["work"] / "sweep.csv")
+    ref_args = [f"--{k}={ROOT / 'data/vehicles' / Path(v).name}" for k, v in files.items()]
+    ref_out = installed["work"] / "ref.csv"
+    assert cli.main(["sweep", *ref_args, *tail, str(ref_out)]) == 0
+    ref = pd.read_csv(ref_out)
+    np.testing.assert_allclose(got["index"], ref["index"], rtol=1e-9)
+
+
+def test_wheel_cli_measured_data_commands_outside_the_checkout(installed):
+    """simulate --out-profile, track --profile, simulate --profile and comfort --record from the
+    installed copy. Oracle: the checkout's library on the files the installed copy wrote (the
+    same code: equal to the printing precision of the CSV, 10 digits)."""
+    from railride import profile, records
+
+    vehicle = _railride(installed, "data", "vehicles/shinkansen100.csv").strip()
+    common = ["--vehicle", vehicle, "--speed-kmh", "300", "--points", "C"]
+    _railride(installed, "simulate", *common, "--duration-s", "60", "--out-profile", "rails.csv")
+    _railride(installed, "track", "--profile", "rails.csv", "--out", "spectrum.csv")
+    _railride(installed, "simulate", *common, "--profile", "rails.csv", "--out", "ride.csv.gz")
+    _railride(installed, "comfort", "--record", "ride.csv.gz", "--out", "comfort.csv")
+    work = installed["work"]
+    spectrum = pd.read_csv(work / "spectrum.csv")
+    est = profile.estimate(profile.read_profile(work / "rails.csv"))
+    assert len(spectrum) == est.n_cyc_per_m.size
+    assert spectrum["vertical_m2_per_cyc_per_m"].to_numpy() == pytest.approx(est.vertical, rel=1e-9)
+    table = pd.read_csv(work / "comfort.csv").set_index("quantity")["value"]
+    (ev,) = records.evaluate_file(work / "ride.csv.gz")
+    assert table["N_MVZ"] == pytest.approx(ev.values["N_MVZ"][0], rel=1e-9)
+    assert table["n_blocks"] == ev.values["n_blocks"][0] > 0

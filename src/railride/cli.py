@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import __version__, budget, io, progress
+from . import __version__, budget, cli_measured, io, progress
 from ._checks import (
     MAX_SPEED_KMH,
     MAX_SPEEDS,
@@ -151,8 +151,14 @@ def _model_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--modes",
-        help="flexible-mode CSV (default: <vehicle stem>_modes.csv beside the vehicle file, "
-        "which must exist unless --rigid)",
+        help="flexible-mode CSV (kind,order,f_hz,zeta), or a tabulated mode set: FE or measured "
+        "shapes as UFF (.unv/.uff) or the mode-set CSV (docs/modesets.md); default: <vehicle "
+        "stem>_modes.csv beside the vehicle file, which must exist unless --rigid",
+    )
+    parser.add_argument(
+        "--equipment",
+        help="under-floor equipment CSV (name,x_m,y_m,mass_kg,k_n_m,c_ns_m): bodies hung on "
+        "mounts under the car body",
     )
     parser.add_argument(
         "--rigid",
@@ -201,8 +207,14 @@ def _build(args):
     # --rigid asks for the rigid body explicitly: no modes file needed then (one found is read)
     no_modes = args.modes is None and not default_modes_path(args.vehicle).exists()
     vehicle = load_vehicle(
-        args.vehicle, args.modes, rigid=args.rigid and no_modes, plausibility=plausibility
+        args.vehicle,
+        args.modes,
+        rigid=args.rigid and no_modes,
+        plausibility=plausibility,
+        equipment=args.equipment,
     )
+    if vehicle.mode_set is not None:  # say what was read, and which rigid-body modes dropped
+        print(f"railride: {vehicle.mode_set.message()}", file=sys.stderr)
     if args.set:
         overrides = {}
         for item in args.set:
@@ -227,6 +239,15 @@ def _build(args):
                     f"--set {item!r}: the model uses {used} {kind} mode(s) "
                     "(--rigid, --n-bending, --n-torsion), so this change would have no effect"
                 )
+        if (
+            vehicle.mode_set is not None
+            and not model.n_tabulated
+            and name in vehicle.mode_set.names
+        ):
+            raise ValueError(
+                f"--set {item!r}: the rigid car body (--rigid) leaves out the tabulated modes, "
+                "so this change would have no effect"
+            )
     if not plausibility:  # outside the ranges: the eigen-analysis must still be a vehicle's
         _checked_modes(model)
     return model
@@ -251,6 +272,8 @@ def _cmd_modes(args) -> int:
     kind = (
         "rigid"
         if model.is_rigid
+        else f"flexible ({model.n_tabulated} tabulated modes)"
+        if model.n_tabulated
         else f"flexible ({model.n_bending} bending, {model.n_torsion} torsion)"
     )
     print(f"{model.vehicle.source}: {model.n_dof} modes, {kind} car body")
@@ -430,7 +453,8 @@ def _simulate_run(args, model, points, spectrum, v):
         band_hz=(args.f_min, args.f_max),
         fs_min_hz=args.fs_min,
         method=args.method,
-        start=args.start,
+        start=args.start or "periodic",
+        keep_profiles=bool(args.out_profile),
         progress=progress.printer("railride simulate", "samples"),
     )
 
@@ -441,6 +465,8 @@ def _cmd_simulate(args) -> int:
     from . import simulate, track
     from .response import output_psd, wheel_transfer
 
+    if args.profile:  # a run over a given profile
+        return cli_measured.simulate_over_profile(args, _build, _parse_points)
     if (args.track_km is None) == (args.duration_s is None):
         raise ValueError("--track-km / --duration-s: give exactly one of them")
     model = _build(args)
@@ -462,6 +488,8 @@ def _cmd_simulate(args) -> int:
         f"{len(run.names)} point(s), {args.coherence} rails, seed {args.seed}",
         file=sys.stderr,
     )
+    if args.out_profile:
+        cli_measured.write_run_profile(run, args.out_profile)
     if args.out:
         simulate.write_run(run, args.out)
         print(f"wrote {run.n_samples * len(run.names)} rows to {args.out}")
@@ -556,6 +584,14 @@ def _cmd_chart(args) -> int:
     speeds_kmh = args.speeds_kmh
     values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
     model = _build(args)
+    if args.tune:
+        return _tune_chart(args, model, values)
+    if model.n_tabulated:
+        raise ValueError(
+            f"chart --parameter {args.parameter}: the car body's modes are the tabulated set of "
+            f"{model.vehicle.mode_set.source}, which has no analytic bending1; chart an "
+            "equipment body with --tune NAME, or vary a mode with --set <mode>.f_hz=VALUE"
+        )
     if model.is_rigid or model.n_bending < 1:
         why = (
             "drop --rigid"
@@ -604,6 +640,39 @@ def _cmd_chart(args) -> int:
     return 0
 
 
+def _tune_chart(args, model, f_mount_hz) -> int:
+    """``chart --tune NAME``: the absorber design chart of one equipment body."""
+    from . import track
+    from .absorber import ride_tuning_chart
+
+    zetas = parse_range("--zetas", args.zetas, 0.0, math.inf, "", what="damping ratios")
+    points = _parse_points(args.points, args.points_file, model.vehicle)
+    chart = ride_tuning_chart(
+        model.vehicle,
+        args.tune,
+        points,
+        track.by_name(args.spectrum),
+        args.speeds_kmh / 3.6,
+        f_mount_hz,
+        zetas,
+        args.coherence,
+        args.definition,
+    )
+    if args.out:
+        write_csv_atomic(chart, args.out)
+        print(f"wrote {len(chart)} rows to {args.out}")
+    else:
+        chart.to_csv(sys.stdout, index=False, float_format="%.8g")
+    best = chart[chart["optimum"]].iloc[0]
+    print(
+        f"# {args.tune}: best mounts {best['f_mount_hz']:g} Hz, zeta {best['zeta_mount']:g} "
+        f"(k = {best['k_n_m']:.4g} N/m, c = {best['c_ns_m']:.4g} N s/m): worst index "
+        f"{best['value']:.4g}",
+        file=sys.stderr,
+    )
+    return 0
+
+
 def _cmd_data(args) -> int:
     from .datafiles import data_dir, data_path
 
@@ -618,7 +687,7 @@ def _cmd_explore(args) -> int:
 
     if args.vehicle is None:
         args.vehicle = str(data_path(DEFAULT_VEHICLE))
-    vehicle = load_vehicle(args.vehicle, args.modes)
+    vehicle = load_vehicle(args.vehicle, args.modes, equipment=args.equipment)
     points_csv = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
     points = load_points(points_csv, vehicle) if points_csv.is_file() else {}
 
@@ -672,6 +741,7 @@ The files' provenance: data/README.md in the folder.
   railride simulate --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --track-km 20 --seed 1 --points "A;F" --out run.csv.gz
   railride simulate --vehicle data/vehicles/shinkansen100.csv --duration-s 600 --summary indices.csv --out run.csv.gz
   railride simulate --vehicle data/vehicles/shinkansen100.csv --quantity roll --points C --duration-s 120 --out roll.csv
+  railride simulate --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --profile rails.csv.gz --points C --summary indices.csv --out run.csv.gz
 
 The record is one period of a periodic rail profile (steady state from its first sample); the
 EN 12299 indices of the record and their frequency-domain estimates go to stderr.
@@ -867,12 +937,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--start",
-        default="periodic",
         choices=("periodic", "rest"),
-        help="periodic (steady state from the first sample) or rest (transient discarded)",
+        help="periodic (steady state from the first sample; the default) or rest (transient "
+        "discarded; the default with --profile)",
     )
     _out_arg(p, help_text="CSV file (.csv.gz: gzip) to write (default: standard output)")
     _out_arg(p, "--summary", "CSV of the EN 12299 indices, time vs frequency domain")
+    cli_measured.add_simulate_profile_args(p, _out_arg)  # --profile, --out-profile
     p.set_defaults(func=_cmd_simulate)
 
     p = _add_command(sub, "map", "ride index over the whole floor and its worst point")
@@ -935,6 +1006,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=1.1,
         help="flexible/rigid ratio bound",
     )
+    p.add_argument(
+        "--tune",
+        metavar="NAME",
+        help="absorber design chart of this --equipment body instead: --values are its mount "
+        "frequencies (Hz), --zetas its mount damping ratios; the worst index over points and "
+        "speeds per cell, the optimum marked",
+    )
+    p.add_argument("--zetas", default="0.02:0.3:0.02", help="mount damping ratios for --tune")
     _out_arg(p, help_text="CSV file of the chart (default: standard output)")
     _out_arg(p, "--minimum-out", "CSV file of the minimum frequency per speed")
     p.set_defaults(func=_cmd_chart)
@@ -945,7 +1024,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="vehicle parameter CSV; its _modes and _points files beside it (default: the "
         "shipped series-100 car, railride data vehicles/shinkansen100.csv)",
     )
-    p.add_argument("--modes", help="flexible-mode CSV (default: <vehicle>_modes.csv)")
+    p.add_argument(
+        "--modes", help="flexible-mode CSV or a mode set, UFF or CSV (default: <vehicle>_modes.csv)"
+    )
+    p.add_argument("--equipment", help="under-floor equipment CSV (bodies on mounts)")
     p.add_argument("--port", type=_count("--port"), default=5006, help="TCP port")
     p.add_argument(
         "--host", default="127.0.0.1", help="address to listen on (this machine only by default)"
@@ -967,6 +1049,7 @@ def build_parser() -> argparse.ArgumentParser:
         "the folder itself)",
     )
     p.set_defaults(func=_cmd_data)
+    cli_measured.add_commands(sub, _add_command, _out_arg, _number)  # comfort, track
     return parser
 
 
