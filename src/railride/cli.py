@@ -16,12 +16,21 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import __version__, cli_measured, io
-from ._checks import MAX_SPEED_KMH, MAX_SPEEDS, ParameterError, check_choice, range_text
+from . import __version__, budget, cli_measured, io, progress
+from ._checks import (
+    MAX_SPEED_KMH,
+    MAX_SPEEDS,
+    ParameterError,
+    check_choice,
+    parse_range,
+    parse_speeds_kmh,
+    range_text,
+)
 
 if TYPE_CHECKING:  # pandas costs ~0.7 s to import: only the commands that compute need it
     import pandas
@@ -56,11 +65,20 @@ def write_csv_atomic(
     railride.io.OutputError
         (an ``OSError``) naming ``path`` and the reason.
     """
-    io.write_csv(frame, path, float_format=float_format)
+    io.write_csv(frame, path, float_format, progress.printer(f"writing {path}", "rows"))
 
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors as one line (``railride psd: error: ...``), exit status 2."""
+    """Usage errors as one line (``railride psd: error: ...``), exit status 2.
+
+    A value starting with ``-`` and a digit (``--points '-1,0'``, a point at x = -1 m) is a
+    value, not an option: argparse's own test knows only plain negative numbers, and said
+    "expected one argument" (no option of railride starts with a digit).
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
@@ -359,37 +377,9 @@ def _cmd_psd(args) -> int:
 
 
 def _parse_speeds_kmh(text: str):
-    """Speeds from "90:396:2" (first:last:step, km/h, last included when on the step) or "180,270,300"."""
-    import numpy as np
-
-    try:
-        if ":" in text:
-            first, last, step = (float(t) for t in text.split(":"))
-            if not (0 < first <= last and step > 0):
-                raise ValueError
-            count = int(np.floor((last - first) / step + 1e-9)) + 1
-            if count > MAX_SPEEDS:
-                raise ValueError
-            speeds = first + step * np.arange(count)
-        else:
-            speeds = np.array([float(t) for t in text.split(",") if t.strip()])
-    except ValueError:
-        raise ValueError(
-            f"--speeds-kmh = {text!r}: expected 'first:last:step' with 0 < first <= last, step > 0 and "
-            f"at most {MAX_SPEEDS} speeds, or a comma-separated list, in km/h"
-        ) from None
-    if (
-        speeds.size == 0
-        or speeds.size > MAX_SPEEDS
-        or not np.all(np.isfinite(speeds))
-        or np.any(speeds <= 0)
-        or np.any(speeds > MAX_SPEED_KMH)
-    ):
-        raise ValueError(
-            f"--speeds-kmh = {text!r}: expected 1 to {MAX_SPEEDS} speeds, 0 < v <= "
-            f"{MAX_SPEED_KMH:g} km/h (the wheel-rail record is 574.8 km/h)"
-        )
-    return speeds
+    """Speeds from "90:396:2" (first:last:step, km/h) or "180,270,300" (the one parser,
+    :func:`railride._checks.parse_speeds_kmh`)."""
+    return parse_speeds_kmh(text, "--speeds-kmh")
 
 
 def _cmd_sweep(args) -> int:
@@ -447,21 +437,10 @@ def _parse_coherences(text: str) -> tuple[str, ...]:
     return coherences
 
 
-def _cmd_simulate(args) -> int:
-    import numpy as np
+def _simulate_run(args, model, points, spectrum, v):
+    from . import simulate
 
-    from . import simulate, track
-    from .response import output_psd, wheel_transfer
-
-    if args.profile:  # a run over a given profile
-        return cli_measured.simulate_over_profile(args, _build, _parse_points)
-    if (args.track_km is None) == (args.duration_s is None):
-        raise ValueError("--track-km / --duration-s: give exactly one of them")
-    model = _build(args)
-    points = _parse_points(args.points, args.points_file, model.vehicle)
-    spectrum = track.by_name(args.spectrum)
-    v = args.speed_kmh / 3.6
-    run = simulate.run_track(
+    return simulate.run_track(
         model,
         spectrum,
         v,
@@ -476,8 +455,33 @@ def _cmd_simulate(args) -> int:
         method=args.method,
         start=args.start or "periodic",
         keep_profiles=bool(args.out_profile),
-        progress=simulate.progress_printer("railride simulate", min_samples=1 << 18),
+        progress=progress.printer("railride simulate", "samples"),
     )
+
+
+def _cmd_simulate(args) -> int:
+    import numpy as np
+
+    from . import simulate, track
+    from .response import output_psd, wheel_transfer
+
+    if args.profile:  # a run over a given profile
+        return cli_measured.simulate_over_profile(args, _build, _parse_points)
+    if (args.track_km is None) == (args.duration_s is None):
+        raise ValueError("--track-km / --duration-s: give exactly one of them")
+    model = _build(args)
+    points = _parse_points(args.points, args.points_file, model.vehicle)
+    spectrum = track.by_name(args.spectrum)
+    v = args.speed_kmh / 3.6
+    try:
+        run = _simulate_run(args, model, points, spectrum, v)
+    except budget.ResourceError as exc:  # name the option the user typed, not run_track's
+        flag, value = (
+            ("--duration-s", args.duration_s)
+            if args.track_km is None
+            else ("--track-km", args.track_km)
+        )
+        raise budget.ResourceError(f"{flag} = {value:g}: {str(exc).split(': ', 1)[1]}") from None
     print(
         f"# {run.record_s:.6g} s of track ({run.record_s * v / 1000:.6g} km at {args.speed_kmh:g} "
         f"km/h), fs = {run.fs_hz:.6g} Hz, dx = {run.dx_m:.6g} m, {run.n_samples} samples x "
@@ -520,24 +524,36 @@ def _cmd_simulate(args) -> int:
 
 def _cmd_map(args) -> int:
     from . import track
-    from .floormap import floor_map, floor_response, worst_point
+    from .floormap import check_half_width, floor_map, floor_response, map_estimate, worst_point
     from .ride import DEFINITIONS, ride_grid
 
+    if args.points_file:  # parsed, but a map covers the whole floor: say so, not ignore it
+        raise ValueError(
+            f"--points-file = {args.points_file!r}: map uses no named points (it covers the "
+            "whole floor); drop the option"
+        )
     speeds_kmh = args.speeds_kmh
     model = _build(args)
     half = 0.5 * model.vehicle.width if args.half_width_m is None else args.half_width_m
-    if half > 0.5 * model.vehicle.width * (1 + 1e-12):
-        raise ValueError(
-            f"--half-width-m = {half:g}: expected at most the car's half-width, "
-            f"{0.5 * model.vehicle.width:g} m (vehicle row 'width')"
-        )
+    half = check_half_width(model, "--half-width-m", half)
     speeds = speeds_kmh / 3.6
     grid = ride_grid(model, v_min_m_s=float(speeds.min()))
+    rows, nbytes, seconds = map_estimate(
+        model.vehicle.L, half, args.dx_m, args.dy_m, speeds.size, 1, grid.size, worst=True
+    )
+    budget.check(
+        f"--dx-m = {args.dx_m:g}, --dy-m = {args.dy_m:g}, --speeds-kmh: {speeds.size} speeds",
+        nbytes,
+        seconds,
+        f"{rows:.4g} rows of the map",
+    )
     fr = floor_response(
         model, grid, track.by_name(args.spectrum), speeds, args.coherence, args.definition
     )
+    worst = worst_point(
+        fr, half, tol_m=args.tol_m, progress=progress.printer("railride map", "speeds")
+    )
     table = floor_map(fr, half, args.dx_m, args.dy_m)
-    worst = worst_point(fr, half, tol_m=args.tol_m)
     if args.out:
         write_csv_atomic(table, args.out)
         print(f"wrote {len(table)} rows to {args.out}")
@@ -556,20 +572,17 @@ def _cmd_map(args) -> int:
     return 0
 
 
+#: Unit of each ``chart --parameter``'s values, for the messages.
+_VALUE_UNIT = {"bending1.f_hz": "Hz", "bending1.zeta": ""}
+
+
 def _cmd_chart(args) -> int:
     from . import track
     from .charts import design_chart, minimum_frequency
-    from .studies import Evaluator, parse_speeds_kmh
+    from .studies import Evaluator
 
     speeds_kmh = args.speeds_kmh
-    text = args.values
-    try:
-        values = parse_speeds_kmh(text if ":" in text else text.split(","), "--values")
-    except ValueError:
-        raise ValueError(
-            f"--values = {text!r}: expected 'first:last:step' or a comma-separated list of "
-            "positive values (Hz for bending1.f_hz, - for bending1.zeta)"
-        ) from None
+    values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
     model = _build(args)
     if args.tune:
         return _tune_chart(args, model, values)
@@ -580,7 +593,14 @@ def _cmd_chart(args) -> int:
             "equipment body with --tune NAME, or vary a mode with --set <mode>.f_hz=VALUE"
         )
     if model.is_rigid or model.n_bending < 1:
-        raise ValueError("chart: the car body needs its first bending mode (drop --rigid)")
+        why = (
+            "drop --rigid"
+            if args.rigid
+            else "drop --n-bending 0"
+            if args.n_bending == 0
+            else "its modes file has none"
+        )
+        raise ValueError(f"chart: the car body needs its first bending mode ({why})")
     points = _parse_points(args.points, args.points_file, model.vehicle)
     base = Evaluator(
         model.vehicle,
@@ -590,7 +610,12 @@ def _cmd_chart(args) -> int:
         (args.coherence,),
         args.definition,
     )
-    chart = design_chart(base, args.parameter, values)
+    try:
+        chart = design_chart(
+            base, args.parameter, values, progress=progress.printer("railride chart", "values")
+        )
+    except budget.ResourceError as exc:  # name the option the user typed
+        raise budget.ResourceError(f"--values = {args.values!r}: {str(exc).split(': ', 1)[1]}")
     if args.out:
         write_csv_atomic(chart, args.out)
         print(f"wrote {len(chart)} rows to {args.out}")
@@ -619,9 +644,8 @@ def _tune_chart(args, model, f_mount_hz) -> int:
     """``chart --tune NAME``: the absorber design chart of one equipment body."""
     from . import track
     from .absorber import ride_tuning_chart
-    from .studies import parse_speeds_kmh
 
-    zetas = parse_speeds_kmh(args.zetas if ":" in args.zetas else args.zetas.split(","), "--zetas")
+    zetas = parse_range("--zetas", args.zetas, 0.0, math.inf, "", what="damping ratios")
     points = _parse_points(args.points, args.points_file, model.vehicle)
     chart = ride_tuning_chart(
         model.vehicle,
@@ -839,6 +863,18 @@ def build_parser() -> argparse.ArgumentParser:
     """
     parser = _Parser(prog="railride", description=__doc__.splitlines()[0], formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"railride {__version__}")
+    parser.add_argument(
+        "--max-memory-gb",
+        type=_number("--max-memory-gb", 0.0, 1e6, "GB"),
+        help=f"refuse a computation estimated above this memory, GB (default "
+        f"{budget.MAX_MEMORY_GB:g}, or RAILRIDE_MAX_MEMORY_GB)",
+    )
+    parser.add_argument(
+        "--max-minutes",
+        type=_number("--max-minutes", 0.0, 1e6, "min"),
+        help=f"refuse a computation estimated above this time, min (default "
+        f"{budget.MAX_MINUTES:g}, or RAILRIDE_MAX_MINUTES)",
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="command")
 
     p = _add_command(sub, "modes", "natural frequencies, damping ratios and names of the modes")
@@ -1039,8 +1075,8 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success, 2 on bad input (one line on stderr), 130 on Ctrl-C, 141 on
-        a closed output pipe.
+        Exit status: 0 on success, 2 on bad input (one line on stderr), 130 on Ctrl-C, 143 on
+        SIGTERM, 141 on a closed output pipe.
     """
     parser = build_parser()
     try:
@@ -1048,15 +1084,20 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help (0) or a usage error (2), already printed on one line
         return exc.code if isinstance(exc.code, int) else 2
     command = args.command
+    io.raise_on_sigterm()  # SIGTERM, like Ctrl-C, removes the temporary file being written
     try:
         _check_outputs(args)
-        if command in ("psd", "sweep", "simulate", "map", "chart") and not args.points_file:
+        if command in ("psd", "sweep", "simulate", "chart") and not args.points_file:
             default = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
             args.points_file = str(default) if default.is_file() else None
-        return args.func(args)
+        with budget.limits(args.max_memory_gb, args.max_minutes):
+            return args.func(args)
     except KeyboardInterrupt:
         print(f"railride {command}: interrupted", file=sys.stderr)
         return 130
+    except io.Terminated:
+        print(f"railride {command}: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:  # e.g. `railride sweep ... | head`: stop quietly
         try:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 (no flush error at exit)

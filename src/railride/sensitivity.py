@@ -22,6 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from . import budget
+from ._checks import ParameterError
+from ._checks import parse_speeds_kmh as _parse_speeds
+
 __all__ = [
     "ISHIGAMI",
     "ParameterRange",
@@ -32,7 +36,38 @@ __all__ = [
     "load_sheet",
     "parse_ranges",
     "shard",
+    "study_estimate",
 ]
+
+#: CPU seconds per scenario of a sensitivity shard at 3 speeds (the worst of 6 points): 11 ms
+#: measured (benchmarks/README.md, 14,336 scenarios in 154-160 s), with a margin.
+S_PER_SCENARIO = 0.015
+
+
+def study_estimate(n: int, d: int, n_resamples: int, n_speeds: int = 3) -> tuple[float, float]:
+    """Memory (bytes) and CPU time (s) of a Saltelli study of ``n (d + 2)`` scenarios.
+
+    Parameters
+    ----------
+    n : int
+        Base sample size.
+    d : int
+        Parameters.
+    n_resamples : int
+        Bootstrap resamples of :func:`indices`.
+    n_speeds : int
+        Speeds per scenario.
+
+    Returns
+    -------
+    (float, float)
+        Bytes (the design table, its results and the bootstrap's resampled indices) and
+        seconds of CPU (:data:`S_PER_SCENARIO`; the shards share it between cores).
+    """
+    scenarios = n * (d + 2)
+    nbytes = scenarios * (8.0 * (d + 3) + 80.0) + 16.0 * n * n_resamples
+    return nbytes, S_PER_SCENARIO * scenarios * n_speeds / 3.0
+
 
 #: Closed-form Sobol indices of the Ishigami function, a = 7, b = 0.1 (Ishigami & Homma 1990;
 #: Saltelli et al., Global Sensitivity Analysis: The Primer, 2008): (S1, ST) per input.
@@ -267,10 +302,12 @@ def load_sheet(path: str | os.PathLike[str]) -> SensitivitySheet:
             f"{where}: definition = {data['definition']!r}: expected one of {sorted(DEFINITIONS)}"
         )
     speeds = data["speeds_kmh"]
-    if not speeds or not all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) and 0 < v <= 1000 for v in speeds
-    ):
-        raise ValueError(f"{where}: speeds_kmh = {speeds!r}: expected speeds 0 < v <= 1000 km/h")
+    try:
+        speeds = _parse_speeds(speeds, "speeds_kmh") if isinstance(speeds, list) else None
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: {exc}") from None
+    if speeds is None:
+        raise ParameterError(f"{where}: speeds_kmh = {data['speeds_kmh']!r}: expected a list")
     if not 0 < data["confidence"] < 1 or data["n_resamples"] < 10:
         raise ValueError(
             f"{where}: confidence = {data['confidence']!r}, n_resamples = {data['n_resamples']!r}: "
@@ -280,6 +317,13 @@ def load_sheet(path: str | os.PathLike[str]) -> SensitivitySheet:
         ranges = parse_ranges(data["parameters"])
     except ValueError as exc:
         raise ValueError(f"{where}: {exc}") from None
+    nbytes, seconds = study_estimate(data["n"], len(ranges), data["n_resamples"], len(speeds))
+    budget.check(
+        f"{where}: n = {data['n']}",
+        nbytes,
+        seconds,
+        f"{data['n'] * (len(ranges) + 2)} scenarios, {data['n_resamples']} resamples",
+    )
     return SensitivitySheet(
         n=data["n"],
         seed=data["seed"],
@@ -346,6 +390,7 @@ def design(ranges: Sequence[ParameterRange], n: int, seed: int = 0) -> pd.DataFr
     d = len(ranges)
     if d < 1:
         raise ValueError("ranges: expected at least one parameter")
+    budget.check(f"n = {n}", study_estimate(n, d, 0)[0], 0.0, f"{n * (d + 2)} scenarios")
     u = qmc.Sobol(d=2 * d, scramble=True, seed=seed, bits=64).random(n)
     low = np.array([r.low for r in ranges])
     high = np.array([r.high for r in ranges])
@@ -394,12 +439,28 @@ def shard(table: pd.DataFrame, k: int, shards: int) -> pd.DataFrame:
     return table.iloc[edges[k] : edges[k + 1]]
 
 
+def _saltelli_2010(f_a, f_b, f_ab) -> tuple[np.ndarray, np.ndarray]:
+    """First-order and total indices (s, d) from the A, B (s, n) and AB_i (d, s, n) values.
+
+    The estimators of Saltelli et al. (2010), Table 2 (b) and (f), of the values less the mean
+    of A and B (Sobol' & Levitan 1999: it reduces the first-order estimator's variance),
+    normalised by the variance of A and B together: scipy.stats.sobol_indices' default.
+    """
+    mean = np.mean(np.stack([f_a, f_b]), axis=(0, -1))[:, None]
+    f_a, f_b, f_ab = f_a - mean, f_b - mean, f_ab - mean
+    var = np.var(np.stack([f_a, f_b]), axis=(0, -1))
+    first = np.mean(f_b * (f_ab - f_a), axis=-1) / var
+    total = 0.5 * np.mean((f_a - f_ab) ** 2, axis=-1) / var
+    return first.T, total.T
+
+
 def indices(
     table: pd.DataFrame,
     values: np.ndarray,
     parameters: Sequence[str],
     confidence: float = 0.95,
     n_resamples: int = 999,
+    seed: int = 0,
 ) -> pd.DataFrame:
     """First-order and total Sobol indices with bootstrap confidence intervals.
 
@@ -417,6 +478,9 @@ def indices(
         (:meth:`scipy.stats.SobolResult.bootstrap`).
     n_resamples : int
         Bootstrap resamples.
+    seed : int
+        Seed of the bootstrap's resampling (the same seed, the same intervals: reruns are
+        byte-identical).
 
     Returns
     -------
@@ -430,7 +494,7 @@ def indices(
         If ``values`` does not have one finite row per design row, or the table is not a whole
         design (each block and sample once).
     """
-    from scipy.stats import sobol_indices
+    from scipy.stats import bootstrap, sobol_indices
 
     values = np.asarray(values, dtype=float)
     if values.ndim == 1:
@@ -455,13 +519,21 @@ def indices(
     s = values.shape[1]
     f = full.reshape(d + 2, n, s).transpose(0, 2, 1)  # (block, output, sample)
     res = sobol_indices(func={"f_A": f[0], "f_B": f[1], "f_AB": f[2:]}, n=n)
-    boot = res.bootstrap(confidence_level=confidence, n_resamples=n_resamples)
+    # scipy's SobolResult.bootstrap draws from an unseeded generator (its intervals change
+    # from run to run); the same BCa bootstrap over the samples, with a seeded generator:
+    ci = bootstrap(
+        [np.arange(n)],
+        lambda idx: np.stack(_saltelli_2010(f[0][:, idx], f[1][:, idx], f[2:][..., idx])),
+        n_resamples=n_resamples,
+        confidence_level=confidence,
+        method="BCa",
+        vectorized=False,
+        rng=np.random.default_rng(seed),
+    ).confidence_interval
     first = np.atleast_2d(res.first_order).reshape(s, d)
     total = np.atleast_2d(res.total_order).reshape(s, d)
-    fl = np.reshape(boot.first_order.confidence_interval.low, (s, d))
-    fh = np.reshape(boot.first_order.confidence_interval.high, (s, d))
-    tl = np.reshape(boot.total_order.confidence_interval.low, (s, d))
-    th = np.reshape(boot.total_order.confidence_interval.high, (s, d))
+    fl, tl = np.reshape(ci.low, (2, s, d))
+    fh, th = np.reshape(ci.high, (2, s, d))
     rows = []
     for o in range(s):
         for i, name in enumerate(parameters):

@@ -1,22 +1,22 @@
-"""Files of :mod:`railride.simulate`: the tidy record writer and a progress printer."""
+"""Files of :mod:`railride.simulate`: the tidy record writer (progress: :mod:`railride.progress`)."""
 
 from __future__ import annotations
 
 import gzip
-import sys
-from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, TextIO
+from typing import TYPE_CHECKING
 
 from .io import write_atomic
 
 if TYPE_CHECKING:
     from .simulate import TrackRun
 
-__all__ = ["progress_printer", "write_run"]
+__all__ = ["write_run"]
 
 _QUANTITIES = {"vertical": "accel_m_s2", "roll": "roll_accel_rad_s2"}
 _FIXED_COLUMNS = ("body", "spectrum", "coherence", "v_kmh", "seed", "point", "x_m", "y_m")
+#: Samples per chunk of the CSV text (~80 bytes a row: a few MiB a chunk for any record).
+_CSV_BLOCK_SAMPLES = 1 << 15
 
 
 # --------------------------------------------------------------------------- files
@@ -66,7 +66,7 @@ def _csv_chunks(run: TrackRun, float_format: str):
     def fmt(x: float) -> str:
         return float_format % x
 
-    times = [fmt(t) for t in run.t_s.tolist()]
+    t_s = run.t_s
     for j, name in enumerate(run.names):
         fixed = (
             run.body,
@@ -79,10 +79,14 @@ def _csv_chunks(run: TrackRun, float_format: str):
             fmt(run.y_m[j]),
         )
         prefix = ",".join(fixed) + ","
-        lines = [
-            f"{prefix}{t},{float_format % a}" for t, a in zip(times, run.values[:, j].tolist())
-        ]
-        yield ("\n".join(lines) + "\n").encode()
+        # in blocks of samples: the text of a whole point would take ~80 bytes per sample
+        for k0 in range(0, t_s.size, _CSV_BLOCK_SAMPLES):
+            k1 = k0 + _CSV_BLOCK_SAMPLES
+            lines = [
+                f"{prefix}{fmt(t)},{float_format % a}"
+                for t, a in zip(t_s[k0:k1].tolist(), run.values[k0:k1, j].tolist())
+            ]
+            yield ("\n".join(lines) + "\n").encode()
 
 
 def _csv_field(text: str) -> str:
@@ -90,40 +94,3 @@ def _csv_field(text: str) -> str:
     if any(c in text for c in ',"\n\r'):
         return '"' + text.replace('"', '""') + '"'
     return text
-
-
-def progress_printer(
-    label: str = "simulate", stream: TextIO | None = None, min_samples: int = 1 << 20
-) -> Callable[[int, int], None]:
-    """A ``progress(done, total)`` callback printing a percentage to ``stream`` for runs of at
-    least ``min_samples`` samples.
-
-    Parameters
-    ----------
-    label : str
-        Printed before the percentage.
-    stream : text stream, optional
-        Where to print (default: standard error).
-    min_samples : int
-        Runs shorter than this number of samples print nothing.
-
-    Returns
-    -------
-    callable
-        ``report(done, total)``, ``done`` and ``total`` in samples.
-    """
-    out = sys.stderr if stream is None else stream
-    last = [-1]
-
-    def report(done: int, total: int) -> None:
-        if total < min_samples:
-            return
-        pct = int(100 * done / total)
-        if pct != last[0]:
-            last[0] = pct
-            out.write(f"\r{label}: {pct:3d} %")
-            if done >= total:
-                out.write("\n")
-            out.flush()
-
-    return report

@@ -11,7 +11,7 @@ classes each claim over all readings, :func:`y_scan` scans the side-wall y conti
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -35,7 +35,7 @@ from .readings import (
     reading_points,
     reading_spectrum,
 )
-from .selection import choose_default, identified_set, scores
+from .selection import SCAN_COLUMNS, _check_scan, choose_default, identified_set, scores  # noqa: F401
 
 __all__ = [
     "ReadingContext",
@@ -325,6 +325,7 @@ def scan(
     claims: pd.DataFrame | None = None,
     readings: Sequence[Reading] | None = None,
     memo: _Memo | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
     """Every claim in every reading.
 
@@ -338,6 +339,8 @@ def scan(
         The readings (default: :func:`all_readings`).
     memo : _Memo, optional
         Claim values shared between readings that agree on the factors a claim depends on.
+    progress : callable(done, total), optional
+        Called after every reading (:mod:`railride.progress`).
 
     Returns
     -------
@@ -362,6 +365,8 @@ def scan(
             cols["role"].append(role[row["id"]])
             for c in ("id", "value", "pass", "error"):
                 cols[c].append(row[c])
+        if progress is not None:
+            progress(k + 1, len(readings))
     return pd.DataFrame(cols)
 
 
@@ -376,8 +381,15 @@ def read_scan(path: str | Path) -> pd.DataFrame:
     Returns
     -------
     DataFrame
+
+    Raises
+    ------
+    railride._checks.ParameterError
+        For a CSV that is not a scan (a vehicle file, say): the missing columns named.
     """
-    return pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
+    frame = pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
+    _check_scan(frame, f"read_scan({str(path)!r})")
+    return frame
 
 
 def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:

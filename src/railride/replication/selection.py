@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .._checks import ParameterError, check_instance
 from .readings import FACTORS, Reading
 
 __all__ = [
@@ -81,6 +82,20 @@ def sentence_weights(claims: pd.DataFrame, sentences: str | Path | pd.DataFrame)
     return pd.Series(w, name="weight")
 
 
+#: Columns every scan table has (besides the factors), read by :func:`scores`.
+SCAN_COLUMNS = ("reading", "id", "role", "pass", "error")
+
+
+def _check_scan(frame: object, where: str) -> None:
+    check_instance(where, frame, pd.DataFrame, "a scan table (pandas DataFrame)")
+    missing = [c for c in (*SCAN_COLUMNS, *FACTORS) if c not in frame.columns]
+    if missing:
+        raise ParameterError(
+            f"{where}: not a scan table: columns {missing} missing (a scan has "
+            f"{', '.join((*SCAN_COLUMNS, *FACTORS))})"
+        )
+
+
 def scores(
     scan_frame: pd.DataFrame, weights: Mapping[str, float] | pd.Series | None = None
 ) -> pd.DataFrame:
@@ -102,7 +117,13 @@ def scores(
         passed), ``consistency``, ``identification`` (rows passed), ``identification_error``
         (largest relative error, dimensionless), ``identified`` (every identification claim
         passed), ``departures`` and, with ``weights``, ``sentence_score``.
+
+    Raises
+    ------
+    railride._checks.ParameterError
+        For a table without the scan's columns (not ``KeyError``).
     """
+    _check_scan(scan_frame, "scan_frame")
     g = scan_frame.groupby("reading")
     out = g[list(FACTORS)].first()
 
