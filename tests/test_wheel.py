@@ -27,6 +27,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 ROOT = Path(__file__).resolve().parents[1]
 #: What the wheel is built from (all that pyproject.toml reads).
 SOURCES = ("pyproject.toml", "README.md", "LICENSE", "src")
@@ -34,7 +38,7 @@ SOURCES = ("pyproject.toml", "README.md", "LICENSE", "src")
 
 def _run(cmd: list[str], cwd: Path, env: dict | None = None) -> str:
     done = subprocess.run(
-        cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=300, check=False
+        cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=HANG_GUARD_S, check=False
     )
     assert done.returncode == 0, f"{cmd}\nstdout:\n{done.stdout}\nstderr:\n{done.stderr}"
     return done.stdout
@@ -135,16 +139,17 @@ def test_wheel_cli_modes_psd_sweep_outside_the_checkout(installed):
     assert sorted(sweep["v_kmh"]) == [270, 300] and (sweep["index"] > 0).all()
 
 
-def test_wheel_sweeps_the_shipped_fe_car_from_uff_and_equipment(installed):
-    """The example FE car body ships (its UFF mode set included) and sweeps from the fresh
-    install; oracle: the same command in the checkout (print precision)."""
+@pytest.mark.parametrize("modes", ["_modes.unv", "_modes.csv"], ids=["uff", "csv"])
+def test_wheel_sweeps_the_shipped_fe_car_from_uff_and_equipment(installed, modes):
+    """The example FE car body ships (its UFF and mode-set CSV files included) and sweeps from
+    the fresh install; oracle: the same command in the checkout (print precision)."""
     from railride import cli
 
     files = {
         key: _railride(installed, "data", f"vehicles/fe_car{suffix}").strip()
         for key, suffix in (
             ("vehicle", ".csv"),
-            ("modes", "_modes.unv"),
+            ("modes", modes),
             ("equipment", "_equipment.csv"),
         )
     }

@@ -12,6 +12,11 @@ half-written result; a failure or an interruption leaves the previous target unt
   ``.<target name>.<host>-<pid>.<random>.tmp`` and every write first deletes the temporary
   files of the same target left by a writer that no longer runs (killed by SIGKILL or a power
   cut), so a rerun leaves none behind. Temporary files of a live process are left alone.
+* **Durable.** The temporary file is fsynced before the rename and the folder after it, so
+  after a power cut the target holds either the previous content or the whole new one.
+* **SIGTERM and SIGINT clean up.** SIGINT raises ``KeyboardInterrupt``; after
+  :func:`raise_on_sigterm` SIGTERM raises :class:`Terminated`: either way the temporary file
+  is removed on the way out (the CLI and the workflow scripts install it).
 * A target that exists and is not a regular file (``/dev/null``, ``/dev/full``, a FIFO) is
   written directly: renaming onto it would replace the device with a file.
 
@@ -25,7 +30,9 @@ import errno
 import os
 import re
 import secrets
+import signal
 import socket
+import threading
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -37,7 +44,9 @@ if TYPE_CHECKING:  # annotations only: this module imports neither pandas nor ma
 
 __all__ = [
     "OutputError",
+    "Terminated",
     "check_target",
+    "raise_on_sigterm",
     "remove_stale_temporaries",
     "save_figure",
     "write_atomic",
@@ -54,6 +63,31 @@ LEGACY_TEMP_AGE_S = 3600.0
 
 class OutputError(OSError):
     """A result file could not be written; the message names the target and the reason."""
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived (after :func:`raise_on_sigterm`); like ``KeyboardInterrupt``, not an
+    ``Exception``, so only clean-up code (``finally``) runs on the way out."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated(f"signal {signum}")
+
+
+def raise_on_sigterm() -> bool:
+    """Make SIGTERM raise :class:`Terminated` in the main thread, so that ``finally`` blocks
+    (the removal of :func:`write_atomic`'s temporary file) run instead of the process ending
+    on the spot.
+
+    Returns
+    -------
+    bool
+        Whether the handler was installed (only the main thread can install one).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return False
+    signal.signal(signal.SIGTERM, _terminated)
+    return True
 
 
 def _host() -> str:
@@ -135,6 +169,23 @@ def check_target(path: str | os.PathLike) -> Path:
 _TEMP = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9_]+)-(?P<pid>\d+)\.[0-9a-f]{8}\.tmp$")
 
 
+def _zombie(pid: int) -> bool:
+    """Whether ``pid`` has ended but not been reaped (state Z or X in ``/proc/<pid>/stat``).
+
+    A writer killed by SIGKILL whose parent died with it (``killpg``) stays a zombie until its
+    new parent reaps it, and in a container whose init does not reap, that is never: its pid
+    still answers ``kill(pid, 0)``. Where ``/proc`` is missing (not Linux) it is never a zombie.
+    """
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as handle:
+            stat = handle.read()
+    except OSError:
+        return False
+    # "pid (comm) state ...": comm may hold spaces and parentheses, so split at the last ')'
+    fields = stat[stat.rfind(b")") + 1 :].split()
+    return bool(fields) and fields[0] in (b"Z", b"X")
+
+
 def _alive(pid: int) -> bool:
     if pid == os.getpid():
         return True
@@ -143,8 +194,8 @@ def _alive(pid: int) -> bool:
     except ProcessLookupError:
         return False
     except PermissionError:  # exists, owned by someone else
-        return True
-    return True
+        return not _zombie(pid)
+    return not _zombie(pid)
 
 
 def remove_stale_temporaries(path: str | os.PathLike) -> list[Path]:
@@ -194,6 +245,22 @@ def remove_stale_temporaries(path: str | os.PathLike) -> list[Path]:
         except OSError:
             continue
     return removed
+
+
+def _fsync(path: Path) -> None:
+    """Flush a file's (or a folder's entries') data to the device.
+
+    A file system that cannot sync a folder (EINVAL, some network or FUSE mounts) is let be:
+    the rename is then as durable as that file system makes it.
+    """
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    except OSError as exc:
+        if exc.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
+    finally:
+        os.close(fd)
 
 
 def _umask() -> int:
@@ -250,8 +317,10 @@ def write_atomic(path: str | os.PathLike, fill: Callable[[str], None]) -> Path:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666 & ~_umask())
         os.close(fd)
         fill(os.fspath(tmp))
+        _fsync(tmp)  # the content on disk before the rename makes it visible
         os.replace(tmp, target)
         tmp = None
+        _fsync(target.parent)  # ... and the rename itself
     except OSError as exc:
         raise OutputError(f"{target}: cannot write: {_reason(exc)}") from None
     finally:
@@ -269,8 +338,15 @@ def write_atomic(path: str | os.PathLike, fill: Callable[[str], None]) -> Path:
     return target
 
 
+#: Rows of a CSV written at a time by :func:`write_csv` (progress between blocks).
+CSV_BLOCK_ROWS = 100_000
+
+
 def write_csv(
-    frame: pd.DataFrame, path: str | os.PathLike, float_format: str = FLOAT_FORMAT
+    frame: pd.DataFrame,
+    path: str | os.PathLike,
+    float_format: str = FLOAT_FORMAT,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
     r"""``frame`` as CSV, atomically: no index, ``\n`` line ends.
 
@@ -282,6 +358,9 @@ def write_csv(
         The file to write.
     float_format : str
         ``printf`` format of the floats (``%.10g``: byte-identical reruns).
+    progress : callable(done, total), optional
+        Called after every :data:`CSV_BLOCK_ROWS` rows (:mod:`railride.progress`); the file
+        is the same bytes as one ``to_csv`` call.
 
     Returns
     -------
@@ -291,7 +370,17 @@ def write_csv(
 
     def fill(tmp: str) -> None:
         with open(tmp, "w", newline="") as handle:
-            frame.to_csv(handle, index=False, float_format=float_format, lineterminator="\n")
+            n = len(frame)
+            for k0 in range(0, max(n, 1), CSV_BLOCK_ROWS):
+                frame.iloc[k0 : k0 + CSV_BLOCK_ROWS].to_csv(
+                    handle,
+                    index=False,
+                    header=k0 == 0,
+                    float_format=float_format,
+                    lineterminator="\n",
+                )
+                if progress is not None:
+                    progress(min(k0 + CSV_BLOCK_ROWS, n), n)
 
     return write_atomic(path, fill)
 

@@ -22,6 +22,7 @@ import pandas as pd
 
 matplotlib.use("Agg")
 
+from railride import progress
 from railride.parameters import load_points, load_vehicle
 from railride.replication import bank as B
 from railride.replication import noise as NZ
@@ -41,7 +42,7 @@ bank = B.Bank(vehicle, load_points(sm.input.points, vehicle))
 claims = load_claims(sm.input.claims)
 weights = SE.sentence_weights(claims, sm.input.sentences)
 memo = S._Memo()
-scan = S.scan(bank, claims, memo=memo)
+scan = S.scan(bank, claims, memo=memo, progress=progress.printer("readings scan", "readings"))
 phases = {"level scan": time.process_time() - t0}
 t1 = time.process_time()
 scores = SE.scores(scan, weights)

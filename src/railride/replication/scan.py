@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -36,7 +36,7 @@ from .readings import (
     reading_points,
     reading_spectrum,
 )
-from .selection import choose_default, identified_set, scores
+from .selection import SCAN_COLUMNS, _check_scan, choose_default, identified_set, scores  # noqa: F401
 
 __all__ = [
     "ReadingContext",
@@ -557,6 +557,7 @@ def scan(
     claims: pd.DataFrame | None = None,
     readings: Sequence[Reading] | None = None,
     memo: _Memo | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
     """Every claim in every reading.
 
@@ -570,6 +571,8 @@ def scan(
         The readings (default: :func:`all_readings`).
     memo : _Memo, optional
         Claim values shared between readings that agree on the factors a claim depends on.
+    progress : callable(done, total), optional
+        Called after every reading (:mod:`railride.progress`).
 
     Returns
     -------
@@ -621,6 +624,8 @@ def scan(
             cols["value"].append(value)
             cols["pass"].append(ok)
             cols["error"].append(err)
+        if progress is not None:
+            progress(k + 1, len(readings))
     return pd.DataFrame(cols)
 
 
@@ -635,8 +640,15 @@ def read_scan(path: str | Path) -> pd.DataFrame:
     Returns
     -------
     DataFrame
+
+    Raises
+    ------
+    railride._checks.ParameterError
+        For a CSV that is not a scan (a vehicle file, say): the missing columns named.
     """
-    return pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
+    frame = pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
+    _check_scan(frame, f"read_scan({str(path)!r})")
+    return frame
 
 
 def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
