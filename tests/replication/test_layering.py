@@ -4,7 +4,8 @@ Oracle: the source itself. Every module of ``src/railride`` outside ``replicatio
 and its imports (``import x``, ``from x import y``, relative ones resolved against the
 module's package) are collected; none may name ``railride.replication``. A second test runs a
 fresh interpreter that imports every engine module and checks ``sys.modules``, which catches an
-import hidden in a string (``importlib.import_module``) that the parse cannot see.
+import hidden in a string (``importlib.import_module``) that the parse cannot see. Last, the
+house rule on module size (no module of ``src/railride`` over about 1,000 lines), counted.
 """
 
 from __future__ import annotations
@@ -104,3 +105,18 @@ def test_importing_the_engine_loads_no_replication_module():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert json.loads(out.stdout.strip().splitlines()[-1]) == []
+
+
+#: The house rule's "no module over about 1,000 lines": 1,000 with the 5 % that "about" allows
+#: (a module past it is split by concept, as cli.py into cli_design.py and cli_measured.py).
+MAX_MODULE_LINES = 1050
+
+
+def test_no_module_is_over_about_a_thousand_lines():
+    sizes = {
+        str(p.relative_to(SRC)): len(p.read_text(encoding="utf-8").splitlines())
+        for p in PACKAGE.rglob("*.py")
+    }
+    assert len(sizes) > 20
+    too_long = {k: n for k, n in sizes.items() if n > MAX_MODULE_LINES}
+    assert not too_long, f"modules over {MAX_MODULE_LINES} lines: {too_long}"
