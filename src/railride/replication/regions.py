@@ -151,11 +151,12 @@ def joint_y_scan(
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
     for r in combos:
         levels = r.as_dict()
-        ctx = None  # one context per combination and y
+        suffix = {it[0]: tuple(levels[f] for f in deps[it[0]] if f != "y_side_m") for it in items}
+        other_levels = [(cols[f], levels[f]) for f in others]
         for y in y_values_m:
-            ctx = None
+            ctx = None  # one context per combination and y
             for cid, fn, ref, op, tol in items:
-                key = (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
+                key = (cid, float(y)) + suffix[cid]
                 if key not in cache:
                     if ctx is None:
                         base = bases.get(r) or bases.setdefault(r, ReadingContext(bank, r))
@@ -164,8 +165,8 @@ def joint_y_scan(
                     ok, err = judge(value, ref, op, tol)
                     cache[key] = (_fmt(value), ok, err)
                 v, ok, err = cache[key]
-                for f in others:
-                    cols[f].append(levels[f])
+                for col, level in other_levels:
+                    col.append(level)
                 cols["y_m"].append(float(y))
                 cols["id"].append(cid)
                 cols["value"].append(v)
@@ -270,11 +271,17 @@ def classify(
         if "impossible_by" in claims.columns
         else {}
     )
-    ident = scan_frame[scan_frame["reading"].isin(list(identified))]
+    # each claim's rows, found once (not by comparing the id column per claim)
+    at = scan_frame.groupby("id", sort=False).indices
+    jat = joint.groupby("id", sort=False).indices if joint is not None else {}
+    in_set = scan_frame["reading"].isin(list(identified)).to_numpy()
+    scan_pass = scan_frame["pass"].to_numpy(bool)
+    empty = np.zeros(0, dtype=np.intp)
     rows = []
     for cid, lv in levels.iterrows():
-        ok_lv = scan_frame.loc[scan_frame["id"] == cid, "pass"].to_numpy(bool)
-        jpart = joint[joint["id"] == cid] if joint is not None else None
+        mine = at.get(cid, empty)
+        ok_lv = scan_pass[mine]
+        jpart = joint.iloc[jat.get(cid, empty)] if joint is not None else None
         has_y = jpart is not None and len(jpart) > 0
         ok_all = np.concatenate([ok_lv, jpart["pass"].to_numpy(bool)]) if has_y else ok_lv
         n, N = int(ok_all.sum()), ok_all.size
@@ -291,7 +298,7 @@ def classify(
             y_region = describe_intervals(y_intervals(ys, ok_y), ys[0], ys[-1])
             if cls == "reading-dependent":
                 passing = jpart[jpart["pass"].to_numpy(bool)]
-                lv_pass = scan_frame[(scan_frame["id"] == cid) & scan_frame["pass"]]
+                lv_pass = scan_frame.iloc[mine[ok_lv]]
                 need = []
                 for f, names in FACTORS.items():
                     # a factor the y grid did not cover at every level says nothing
@@ -308,7 +315,7 @@ def classify(
             if has_y
             else ""
         )
-        ip = ident.loc[ident["id"] == cid, "pass"].to_numpy(bool)
+        ip = ok_lv[in_set[mine]]
         icls = (
             "empty set"
             if ip.size == 0
