@@ -1,4 +1,4 @@
-"""The claims evaluated for many readings at once (railride.replication.scan.LaneContext).
+"""The claims evaluated for many readings at once (railride.replication.lanes).
 
 Oracle throughout: the same claim evaluated one reading at a time (ReadingContext, the scan's
 path before the lanes), which must agree to the bit: the scan's CSV, the scores and the classes
@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from railride.replication import bank as B
+from railride.replication import lanes as L
 from railride.replication import readings as R
 from railride.replication import scan as S
 from railride.replication.claims import judge, judge_lanes, load_claims
@@ -47,21 +48,21 @@ def _one_by_one(bank, contexts, items):
 
 
 def test_the_lane_claims_are_the_claims_whose_measure_reads_only_sweeps():
-    lane = S.lane_claims(ITEMS)
+    lane = L.lane_claims(ITEMS)
     assert lane, "no claim is evaluated in lanes"
     assert {it[1].__name__[2:] for it in lane} <= set(LANES)
     assert all(m in METHODS for m in LANES)
 
 
 def test_lanes_equal_one_reading_at_a_time_to_the_bit(bank):
-    items = S.lane_claims(ITEMS)
+    items = L.lane_claims(ITEMS)
     by_grid: dict[str, list] = {}
     for r in LANE_READINGS:
         by_grid.setdefault(r.speed_step_m_s, []).append(S.ReadingContext(bank, r))
     assert len(by_grid) >= 2
     for contexts in by_grid.values():
         # a block smaller than the lanes, so that a block boundary is crossed
-        lanes = S.evaluate_lanes(contexts, items, block=3)
+        lanes = L.evaluate_lanes(contexts, items, block=3)
         fresh = [S.ReadingContext(bank, c.reading) for c in contexts]
         plain = _one_by_one(bank, fresh, items)
         for cid, (fmt, ok, err, _) in lanes.items():
@@ -75,11 +76,11 @@ def test_lanes_equal_one_reading_at_a_time_to_the_bit(bank):
 
 def test_side_wall_y_lanes_equal_a_fresh_context_at_that_y(bank):
     # Oracle: a new ReadingContext moved to y with set_side_wall_y (the y scan before lanes).
-    items = S.lane_claims(ITEMS)
+    items = L.lane_claims(ITEMS)
     reading = LANE_READINGS[0]
     ys = [0.0, 0.37, 1.1, 1.69]
     base = S.ReadingContext(bank, reading)
-    lanes = S.evaluate_lanes([base.at_side_wall_y(y) for y in ys], items)
+    lanes = L.evaluate_lanes([base.at_side_wall_y(y) for y in ys], items)
     for k, y in enumerate(ys):
         ctx = S.ReadingContext(bank, reading)
         ctx.set_side_wall_y(y)
@@ -131,8 +132,8 @@ def test_a_lane_context_serves_only_sweeps_and_one_speed_grid(bank):
     a, b = (S.ReadingContext(bank, r) for r in LANE_READINGS[:2])
     assert a.reading.speed_step_m_s != b.reading.speed_step_m_s
     with pytest.raises(ValueError, match="same speeds"):
-        S.LaneContext([a, b])
+        L.LaneContext([a, b])
     with pytest.raises(ValueError, match="at least one"):
-        S.LaneContext([])
+        L.LaneContext([])
     with pytest.raises(AttributeError, match="psd"):
-        getattr(S.LaneContext([a]), "psd")  # noqa: B009
+        getattr(L.LaneContext([a]), "psd")  # noqa: B009

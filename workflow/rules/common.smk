@@ -72,7 +72,7 @@ VALIDATION_LIB = [
 ]
 READINGS_LIB = [
     f"src/railride/replication/{m}.py"
-    for m in ("readings", "bank", "scan", "scan_report")
+    for m in ("readings", "bank", "scan", "lanes", "scan_report")
 ]
 VALIDATION_PY = VALIDATION_LIB[-1]
 

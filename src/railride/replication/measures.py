@@ -8,7 +8,7 @@ the claims compare.
 
 The measures of :data:`LANES` read only the ride-index sweeps and the speeds; they are written
 for a context whose sweeps have a leading axis of readings (lanes) as well as for one reading
-(:class:`railride.replication.scan.LaneContext`): every reduction is over the last (speed)
+(:class:`railride.replication.lanes.LaneContext`): every reduction is over the last (speed)
 axis, a value is a float for one reading and an array over the lanes for several (``(lanes,)``,
 or ``(lanes, k)`` for a claim of k values), and computed by the same operations in the same
 order either way, so a lane's value is the one reading's to the bit.

@@ -97,13 +97,8 @@ def joint_y_scan(
         Tidy: the factor levels (``y_side_m`` empty), ``y_m``, ``id``, ``value``, ``pass``,
         ``error``.
     """
-    from .scan import (  # the scan's own contexts and format
-        ReadingContext,
-        _claim_list,
-        _fmt,
-        evaluate_lanes,
-        lane_claims,
-    )
+    from .lanes import _fmt, evaluate_lanes, lane_claims
+    from .scan import ReadingContext, _claim_list  # the scan's own context and claim list
 
     readings = all_readings() if readings is None else list(readings)
     items = [it for it in _claim_list(claims) if it[0] in set(ids)]
