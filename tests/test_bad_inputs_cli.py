@@ -161,7 +161,7 @@ def test_spectrum_table_with_text_names_line_and_column(capsys, tmp_path):
 # ------------------------------------------------------------------ output paths
 def test_output_to_an_existing_directory(capsys, tmp_path):
     _one_line_error(
-        capsys, ["modes", "--vehicle", V, "--csv", str(tmp_path)], [str(tmp_path), "directory"]
+        capsys, ["modes", "--vehicle", V, "--out", str(tmp_path)], [str(tmp_path), "directory"]
     )
 
 
@@ -178,7 +178,7 @@ def test_output_under_a_regular_file(capsys, tmp_path):
 
 def test_output_to_an_empty_name(capsys):
     _one_line_error(
-        capsys, ["modes", "--vehicle", V, "--csv", ""], ["--csv", "expected a file name"]
+        capsys, ["modes", "--vehicle", V, "--out", ""], ["--out", "expected a file name"]
     )
 
 
@@ -190,7 +190,7 @@ def test_output_to_a_read_only_folder(capsys, tmp_path):
     try:
         _one_line_error(
             capsys,
-            ["modes", "--vehicle", V, "--csv", str(folder / "m.csv")],
+            ["modes", "--vehicle", V, "--out", str(folder / "m.csv")],
             [str(folder / "m.csv"), "not writable"],
         )
         assert not list(folder.iterdir())
@@ -214,7 +214,7 @@ def test_output_refused_by_the_file_system(capsys, tmp_path, monkeypatch, code, 
 
     monkeypatch.setattr(io.os, "open", refuse)
     target = tmp_path / "new" / "m.csv"
-    line = _one_line_error(capsys, ["modes", "--vehicle", V, "--csv", str(target)], [reason])
+    line = _one_line_error(capsys, ["modes", "--vehicle", V, "--out", str(target)], [reason])
     assert f"error: {target}: cannot write" in line and ".tmp" not in line
     assert not list(tmp_path.iterdir())  # the folder made for it is removed again
 
@@ -224,7 +224,7 @@ def test_output_on_a_full_disk(capsys, tmp_path, monkeypatch):
     # is injected after part of the table was written.
     if os.path.exists("/dev/full"):
         _one_line_error(
-            capsys, ["modes", "--vehicle", V, "--csv", "/dev/full"], ["/dev/full", "disk full"]
+            capsys, ["modes", "--vehicle", V, "--out", "/dev/full"], ["/dev/full", "disk full"]
         )
     target = tmp_path / "m.csv"
     target.write_text("previous result\n")
@@ -235,7 +235,7 @@ def test_output_on_a_full_disk(capsys, tmp_path, monkeypatch):
 
     monkeypatch.setattr(pd.DataFrame, "to_csv", full)
     _one_line_error(
-        capsys, ["modes", "--vehicle", V, "--csv", str(target)], [str(target), "disk full"]
+        capsys, ["modes", "--vehicle", V, "--out", str(target)], [str(target), "disk full"]
     )
     assert target.read_text() == "previous result\n"  # the old file is kept whole
     assert [p.name for p in tmp_path.iterdir()] == ["m.csv"]  # no temporary file
@@ -243,7 +243,7 @@ def test_output_on_a_full_disk(capsys, tmp_path, monkeypatch):
 
 def test_output_into_a_new_folder_works(capsys, tmp_path):
     target = tmp_path / "a" / "b" / "modes.csv"
-    assert main(["modes", "--vehicle", V, "--csv", str(target)]) == 0
+    assert main(["modes", "--vehicle", V, "--out", str(target)]) == 0
     assert len(pd.read_csv(target)) == 20
     assert [p.name for p in target.parent.iterdir()] == ["modes.csv"]
     capsys.readouterr()
@@ -254,7 +254,7 @@ def test_output_into_a_new_folder_works(capsys, tmp_path):
 def test_help_shows_defaults_choices_and_examples(capsys, command):
     assert main([command, "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
-    assert "examples:" in text and f"railride {command} --vehicle" in text
+    assert "examples:" in text and f"railride {command} --" in text
     if command != "modes":
         assert "(default: fra6)" in text and "german_high" in text
         assert "correlated, uncorrelated, partial" in text

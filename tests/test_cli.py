@@ -12,7 +12,7 @@ from railride.model import build_model
 
 def test_modes_prints_all_twenty_named(capsys, flexible, tmp_path):
     out_csv = tmp_path / "modes.csv"
-    assert main(["modes", "--vehicle", str(VEHICLE_CSV), "--csv", str(out_csv)]) == 0
+    assert main(["modes", "--vehicle", str(VEHICLE_CSV), "--out", str(out_csv)]) == 0
     text = capsys.readouterr().out
     assert "20 modes" in text
     for name in (
@@ -272,7 +272,7 @@ def test_set_overrides_a_parameter(capsys, vehicle, tmp_path):
                 "bending1.f_hz=9.22",
                 "--set",
                 "ks = 1.5e6",
-                "--csv",
+                "--out",
                 str(tmp_path / "modes.csv"),
             ]
         )
@@ -342,3 +342,52 @@ def test_tables_on_stdout_have_no_index_column(capsys):
         + ["--speeds-kmh", "300"]
     )
     assert capsys.readouterr().out.startswith("body,spectrum,coherence,point,x_m,y_m,")
+
+
+def test_vehicle_defaults_to_the_packaged_car(capsys, tmp_path):
+    # Oracle: the same command with --vehicle naming the packaged file (railride data) gives the
+    # same table, to the last digit written.
+    from railride.datafiles import DEFAULT_VEHICLE, data_path
+
+    args = ["sweep", "--points", "F", "--speeds-kmh", "300"]
+    assert main(args + ["--out", str(tmp_path / "default.csv")]) == 0
+    named = ["--vehicle", str(data_path(DEFAULT_VEHICLE)), "--out", str(tmp_path / "named.csv")]
+    assert main(args + named) == 0
+    capsys.readouterr()
+    assert (tmp_path / "default.csv").read_text() == (tmp_path / "named.csv").read_text()
+
+
+def test_coherence_takes_a_list_in_psd_as_in_sweep(capsys, tmp_path):
+    # Oracle: psd with two models is the two one-model runs stacked (same grid, same rows).
+    base = ["psd", "--vehicle", str(VEHICLE_CSV), "--rigid", "--points", "E", "--f-max", "5"]
+    tables = {}
+    for coherence in ("partial", "correlated", "partial,correlated"):
+        out = tmp_path / f"{coherence}.csv"
+        assert main(base + ["--coherence", coherence, "--out", str(out)]) == 0
+        tables[coherence] = pd.read_csv(out)
+    both = pd.concat([tables["partial"], tables["correlated"]], ignore_index=True)
+    pd.testing.assert_frame_equal(tables["partial,correlated"], both)
+    assert "# partial E: r.m.s." in capsys.readouterr().err
+
+
+def test_simulate_refuses_two_coherence_models(capsys):
+    args = ["simulate", "--coherence", "partial,correlated", "--duration-s", "1"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "--coherence = partial,correlated" in err and "one coherence model" in err
+
+
+def test_modes_csv_is_still_read_as_out(capsys, tmp_path):
+    # --csv was modes' name for --out before 0.2.0 (hidden from the help, kept for scripts)
+    assert main(["modes", "--rigid", "--csv", str(tmp_path / "m.csv")]) == 0
+    assert len(pd.read_csv(tmp_path / "m.csv")) == 17
+    capsys.readouterr()
+    assert main(["modes", "--help"]) == 0
+    assert "--csv" not in capsys.readouterr().out
+
+
+def test_top_level_help_is_plain_text(capsys):
+    # the module docstring is reStructuredText; the help shows none of its markup
+    assert main(["--help"]) == 0
+    text = capsys.readouterr().out
+    assert "``" not in text and ":mod:" not in text and "railride <command> --help" in text

@@ -106,7 +106,7 @@ def test_wheel_cli_modes_psd_sweep_outside_the_checkout(installed):
     vehicle = _railride(installed, "data", "vehicles/shinkansen100.csv").strip()
     assert Path(vehicle).resolve().is_relative_to(installed["venv"].resolve())
 
-    _railride(installed, "modes", "--vehicle", vehicle, "--csv", "modes.csv")
+    _railride(installed, "modes", "--vehicle", vehicle, "--out", "modes.csv")
     modes = pd.read_csv(installed["work"] / "modes.csv")
     assert len(modes) == 20
     assert modes["name"].str.contains("bending").sum() == 2
@@ -132,3 +132,14 @@ def test_wheel_cli_modes_psd_sweep_outside_the_checkout(installed):
     )
     sweep = pd.read_csv(installed["work"] / "sweep.csv")
     assert sorted(sweep["v_kmh"]) == [270, 300] and (sweep["index"] > 0).all()
+
+
+def test_wheel_sweep_without_vehicle_uses_the_packaged_car(installed):
+    # Oracle: the same sweep with --vehicle naming the installed data file (the same bytes).
+    args = ("--points", "F", "--speeds-kmh", "300", "--out")
+    _railride(installed, "sweep", *args, "default.csv")
+    vehicle = _railride(installed, "data", "vehicles/shinkansen100.csv").strip()
+    _railride(installed, "sweep", "--vehicle", vehicle, *args, "named.csv")
+    default = (installed["work"] / "default.csv").read_text()
+    assert default.startswith("body,spectrum,coherence,point,") and default.count("\n") == 4
+    assert default == (installed["work"] / "named.csv").read_text()

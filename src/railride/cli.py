@@ -17,11 +17,13 @@ import argparse
 import math
 import os
 import sys
+import textwrap
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from . import __version__, io
 from ._checks import MAX_SPEED_KMH, MAX_SPEEDS, ParameterError, check_choice, range_text
+from .units import kmh_to_m_s
 
 if TYPE_CHECKING:  # pandas costs ~0.7 s to import: only the commands that compute need it
     import pandas
@@ -125,12 +127,23 @@ def _output(flag: str):
     return _argtype(convert, flag)
 
 
+#: ``--vehicle``: the shipped car unless another file is named.
+_VEHICLE_HELP = (
+    "vehicle parameter CSV (default: the packaged Shinkansen series-100 car, "
+    "'railride data vehicles/shinkansen100.csv')"
+)
+
+
+def _default_vehicle(args) -> None:
+    """``args.vehicle`` set to the packaged series-100 car where no ``--vehicle`` was given."""
+    if getattr(args, "vehicle", "") is None:
+        from .datafiles import DEFAULT_VEHICLE, data_path
+
+        args.vehicle = str(data_path(DEFAULT_VEHICLE))
+
+
 def _model_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--vehicle",
-        required=True,
-        help="vehicle parameter CSV, e.g. data/vehicles/shinkansen100.csv",
-    )
+    parser.add_argument("--vehicle", help=_VEHICLE_HELP)
     parser.add_argument(
         "--modes",
         help="flexible-mode CSV (default: <vehicle stem>_modes.csv beside the vehicle file, "
@@ -228,8 +241,8 @@ def _checked_modes(model):
 def _cmd_modes(args) -> int:
     model = _build(args)
     table = _checked_modes(model)
-    if args.csv:
-        write_csv_atomic(table, args.csv)
+    if args.out:
+        write_csv_atomic(table, args.out)
     kind = (
         "rigid"
         if model.is_rigid
@@ -295,7 +308,7 @@ def _cmd_psd(args) -> int:
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
-    v = args.speed_kmh / 3.6
+    v = kmh_to_m_s(args.speed_kmh)
     track.check_coverage(spectrum, (args.f_min, args.f_max), [v], f"--spectrum {args.spectrum}")
     # refined at the poles, panels narrow enough for the wheelset delays at this speed (the r.m.s.
     # printed below is a quadrature over the grid)
@@ -307,29 +320,39 @@ def _cmd_psd(args) -> int:
         rows = {k: model.roll_vector(p.x_m) for k, p in points.items()}
         column = "psd_rad2_s4_per_hz"
     wt = wheel_transfer(model, grid.f_hz, rows)
-    psd = output_psd(wt, spectrum, v, args.coherence)
     import pandas as pd
 
-    frames = []
-    for j, (name, p) in enumerate(points.items()):
-        frames.append(
-            pd.DataFrame(
-                {"point": name, "x_m": p.x_m, "y_m": p.y_m, "f_hz": grid.f_hz, column: psd[:, j]}
+    frames, rms = [], {}
+    for coherence in args.coherence:
+        psd = output_psd(wt, spectrum, v, coherence)
+        for j, (name, p) in enumerate(points.items()):
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "v_kmh": args.speed_kmh,
+                        "coherence": coherence,
+                        "body": "rigid" if model.is_rigid else "flexible",
+                        "point": name,
+                        "x_m": p.x_m,
+                        "y_m": p.y_m,
+                        "f_hz": grid.f_hz,
+                        column: psd[:, j],
+                    }
+                )
             )
-        )
+            rms[coherence, name] = float(np.sqrt(grid.integrate(psd[:, j])))
     table = pd.concat(frames, ignore_index=True)
-    table.insert(0, "v_kmh", args.speed_kmh)
-    table.insert(1, "coherence", args.coherence)
-    table.insert(2, "body", "rigid" if model.is_rigid else "flexible")
     if args.out:
         write_csv_atomic(table, args.out)
         print(f"wrote {len(table)} rows to {args.out}")
     else:
         table.to_csv(sys.stdout, index=False, float_format="%.8g")
-    rms = np.sqrt(np.array([grid.integrate(psd[:, j]) for j in range(psd.shape[1])]))
-    for name, r in zip(points, rms):
+    unit = "m/s^2" if args.quantity == "vertical" else "rad/s^2"
+    several = len(args.coherence) > 1
+    for (coherence, name), r in rms.items():
+        label = f"{coherence} {name}" if several else name
         print(
-            f"# {name}: r.m.s. {r:.6g} ({'m/s^2' if args.quantity == 'vertical' else 'rad/s^2'}) over {args.f_min:g}-{args.f_max:g} Hz",
+            f"# {label}: r.m.s. {r:.6g} ({unit}) over {args.f_min:g}-{args.f_max:g} Hz",
             file=sys.stderr,
         )
     return 0
@@ -382,7 +405,7 @@ def _cmd_sweep(args) -> int:
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
-    speeds = speeds_kmh / 3.6
+    speeds = kmh_to_m_s(speeds_kmh)
     grid = ride_grid(model, v_min_m_s=float(speeds.min()))
     track.check_coverage(
         spectrum, (float(grid.f_hz[0]), float(grid.f_hz[-1])), speeds, f"--spectrum {args.spectrum}"
@@ -432,10 +455,16 @@ def _cmd_simulate(args) -> int:
 
     if (args.track_km is None) == (args.duration_s is None):
         raise ValueError("--track-km / --duration-s: give exactly one of them")
+    if len(args.coherence) != 1:
+        raise ValueError(
+            f"--coherence = {','.join(args.coherence)}: simulate draws one record, so it takes "
+            "one coherence model (run it once per model)"
+        )
+    coherence = args.coherence[0]
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
-    v = args.speed_kmh / 3.6
+    v = kmh_to_m_s(args.speed_kmh)
     run = simulate.run_track(
         model,
         spectrum,
@@ -444,7 +473,7 @@ def _cmd_simulate(args) -> int:
         record_s=args.duration_s,
         track_m=None if args.track_km is None else 1000.0 * args.track_km,
         seed=args.seed,
-        coherence=args.coherence,
+        coherence=coherence,
         quantity=args.quantity,
         band_hz=(args.f_min, args.f_max),
         fs_min_hz=args.fs_min,
@@ -455,7 +484,7 @@ def _cmd_simulate(args) -> int:
     print(
         f"# {run.record_s:.6g} s of track ({run.record_s * v / 1000:.6g} km at {args.speed_kmh:g} "
         f"km/h), fs = {run.fs_hz:.6g} Hz, dx = {run.dx_m:.6g} m, {run.n_samples} samples x "
-        f"{len(run.names)} point(s), {args.coherence} rails, seed {args.seed}",
+        f"{len(run.names)} point(s), {coherence} rails, seed {args.seed}",
         file=sys.stderr,
     )
     if args.out:
@@ -469,7 +498,7 @@ def _cmd_simulate(args) -> int:
     # the same indices from the frequency domain, side by side (0.002 Hz resolves every peak)
     f = np.linspace(args.f_min, args.f_max, round((args.f_max - args.f_min) / 0.002) + 1)
     rows = {k: model.body_vector(p.x_m, p.y_m) for k, p in points.items()}
-    psd = output_psd(wheel_transfer(model, f, rows), spectrum, v, args.coherence)
+    psd = output_psd(wheel_transfer(model, f, rows), spectrum, v, coherence)
     table = simulate.comfort_table(
         simulate.comfort_time(run), simulate.comfort_psd(f, psd, list(points), run.band_hz)
     )
@@ -503,7 +532,7 @@ def _cmd_map(args) -> int:
             f"--half-width-m = {half:g}: expected at most the car's half-width, "
             f"{0.5 * model.vehicle.width:g} m (vehicle row 'width')"
         )
-    speeds = speeds_kmh / 3.6
+    speeds = kmh_to_m_s(speeds_kmh)
     grid = ride_grid(model, v_min_m_s=float(speeds.min()))
     fr = floor_response(
         model, grid, track.by_name(args.spectrum), speeds, args.coherence, args.definition
@@ -550,8 +579,8 @@ def _cmd_chart(args) -> int:
         model.vehicle,
         points,
         track.by_name(args.spectrum),
-        speeds_kmh / 3.6,
-        (args.coherence,),
+        kmh_to_m_s(speeds_kmh),
+        args.coherence,
         args.definition,
     )
     chart = design_chart(base, args.parameter, values)
@@ -587,12 +616,10 @@ def _cmd_data(args) -> int:
 
 
 def _cmd_explore(args) -> int:
-    from .datafiles import DEFAULT_VEHICLE, data_path
     from .explore import serve
     from .parameters import load_points, load_vehicle
 
-    if args.vehicle is None:
-        args.vehicle = str(data_path(DEFAULT_VEHICLE))
+    _default_vehicle(args)
     vehicle = load_vehicle(args.vehicle, args.modes)
     points_csv = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
     points = load_points(points_csv, vehicle) if points_csv.is_file() else {}
@@ -617,21 +644,21 @@ def _cmd_explore(args) -> int:
 
 _EPILOG = {
     "modes": """examples:
-  railride modes --vehicle data/vehicles/shinkansen100.csv
-  railride modes --vehicle data/vehicles/shinkansen100.csv --rigid
-  railride modes --vehicle data/vehicles/shinkansen100.csv --set bending1.f_hz=9.22 --csv modes.csv
+  railride modes                                  # the packaged series-100 car
+  railride modes --vehicle mycar.csv --rigid      # your car (railride data: a copy to edit)
+  railride modes --set bending1.f_hz=9.22 --out modes.csv
 """,
     "psd": """examples:
-  railride psd --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --points "A;F;20.0,1.2" --out psd.csv
-  railride psd --vehicle data/vehicles/shinkansen100.csv --quantity roll --coherence correlated --points C
-  railride psd --vehicle data/vehicles/shinkansen100.csv --spectrum data/track/example_user_spectrum.csv
+  railride psd --speed-kmh 300 --points "A;F;20.0,1.2" --out psd.csv
+  railride psd --quantity roll --coherence correlated --points C
+  railride psd --spectrum data/track/example_user_spectrum.csv
 
 Points are names from the points file or x,y in m (0 <= x <= L, |y| <= width/2 of the car).
 """,
     "sweep": """examples:
-  railride sweep --vehicle data/vehicles/shinkansen100.csv --speeds-kmh 90:396:1 --points "E;F" --out sweep.csv
-  railride sweep --vehicle data/vehicles/shinkansen100.csv --coherence partial,correlated --definition band_rms_4_20
-  railride sweep --vehicle data/vehicles/shinkansen100.csv --set ks=1.5e6 --points F --speeds-kmh 180,270,300
+  railride sweep --speeds-kmh 90:396:1 --points "E;F" --out sweep.csv
+  railride sweep --coherence partial,correlated --definition band_rms_4_20
+  railride sweep --set ks=1.5e6 --points F --speeds-kmh 180,270,300
 
 A spectrum CSV must cover n = f/v for the 0.1-100 Hz ride band at every speed
 (data/track/example_user_spectrum.csv, 1e-4 to 20 cycle/m, serves 18-3600 km/h).
@@ -644,9 +671,9 @@ A spectrum CSV must cover n = f/v for the 0.1-100 Hz ride band at every speed
 The files' provenance: data/README.md in the folder.
 """,
     "simulate": """examples:
-  railride simulate --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --track-km 20 --seed 1 --points "A;F" --out run.csv.gz
-  railride simulate --vehicle data/vehicles/shinkansen100.csv --duration-s 600 --summary indices.csv --out run.csv.gz
-  railride simulate --vehicle data/vehicles/shinkansen100.csv --quantity roll --points C --duration-s 120 --out roll.csv
+  railride simulate --speed-kmh 300 --track-km 20 --seed 1 --points "A;F" --out run.csv.gz
+  railride simulate --duration-s 600 --summary indices.csv --out run.csv.gz
+  railride simulate --quantity roll --points C --duration-s 120 --out roll.csv
 
 The record is one period of a periodic rail profile (steady state from its first sample); the
 EN 12299 indices of the record and their frequency-domain estimates go to stderr.
@@ -671,24 +698,18 @@ def _spectrum_arg(p) -> None:
     p.add_argument("--spectrum", default="fra6", help=_spectrum_help())
 
 
-def _coherence_arg(p, several: bool = False) -> None:
+def _coherence_arg(p, default: str, one_record: bool = False) -> None:
+    """``--coherence``, the same syntax in every command: 'all' or a comma-separated list."""
     from .track import COHERENCE_MODELS
 
     names = ", ".join(COHERENCE_MODELS)
-    if several:
-        p.add_argument(
-            "--coherence",
-            type=_argtype(_parse_coherences, "--coherence"),
-            default="all",
-            help=f"'all' or comma-separated rail coherence models: {names}",
-        )
-    else:
-        p.add_argument(
-            "--coherence",
-            default="partial",
-            choices=COHERENCE_MODELS,
-            help=f"rail coherence model: {names}",
-        )
+    extra = " (one record: a single model)" if one_record else ""
+    p.add_argument(
+        "--coherence",
+        type=_argtype(_parse_coherences, "--coherence"),
+        default=default,
+        help=f"rail coherence model(s){extra}: 'all' or comma-separated names from {names}",
+    )
 
 
 def _speed_arg(p) -> None:
@@ -759,49 +780,38 @@ def _out_arg(
     p.add_argument(flag, type=_output(flag), help=help_text)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``railride`` argument parser: every command, its options, defaults and examples.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-    """
-    parser = _Parser(prog="railride", description=__doc__.splitlines()[0], formatter_class=_Help)
-    parser.add_argument("--version", action="version", version=f"railride {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="command")
-
-    p = _add_command(sub, "modes", "natural frequencies, damping ratios and names of the modes")
+def _modes_options(p) -> None:
     _model_args(p)
-    _out_arg(p, "--csv", "also write the table to this CSV file")
-    p.set_defaults(func=_cmd_modes)
+    _out_arg(p, help_text="also write the table to this CSV file")
+    # the name before 0.2.0, kept so that scripts keep working (hidden from the help)
+    p.add_argument("--csv", dest="out", type=_output("--csv"), help=argparse.SUPPRESS)
 
-    p = _add_command(sub, "psd", "acceleration PSD at floor points for one speed and track")
+
+def _psd_options(p) -> None:
     _model_args(p)
     _spectrum_arg(p)
-    _coherence_arg(p)
+    _coherence_arg(p, "partial")
     _speed_arg(p)
     _points_args(p, "';'-separated point names or x,y pairs in m, e.g. 'A;F;20.0,1.2'")
     _quantity_arg(p)
     _band_args(p, 0.1, 40.0)
     _out_arg(p)
-    p.set_defaults(func=_cmd_psd)
 
-    p = _add_command(sub, "sweep", "ride index at floor points against speed (Figs. 12-15)")
+
+def _sweep_options(p) -> None:
     _model_args(p)
     _spectrum_arg(p)
-    _coherence_arg(p, several=True)
+    _coherence_arg(p, "all")
     _speeds_arg(p, "90:396:1")
     _points_args(p)
     _definition_arg(p)
     _out_arg(p)
-    p.set_defaults(func=_cmd_sweep)
 
-    p = _add_command(
-        sub, "simulate", "time-domain run over a random track: floor accelerations, EN 12299"
-    )
+
+def _simulate_options(p) -> None:
     _model_args(p)
     _spectrum_arg(p)
-    _coherence_arg(p)
+    _coherence_arg(p, "partial", one_record=True)
     _speed_arg(p)
     p.add_argument(
         "--track-km",
@@ -836,47 +846,31 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _out_arg(p, help_text="CSV file (.csv.gz: gzip) to write (default: standard output)")
     _out_arg(p, "--summary", "CSV of the EN 12299 indices, time vs frequency domain")
-    p.set_defaults(func=_cmd_simulate)
 
-    p = _add_command(sub, "map", "ride index over the whole floor and its worst point")
+
+def _map_options(p) -> None:
     _model_args(p)
     _spectrum_arg(p)
-    _coherence_arg(p)
+    _coherence_arg(p, "partial")
     _speeds_arg(p, "300")
     p.add_argument(
         "--half-width-m",
         type=_number("--half-width-m", 0.0, 10.0, "m"),
         help="floor half-width mapped, m (default: half the vehicle's width row)",
     )
-    p.add_argument(
-        "--dx-m",
-        type=_number("--dx-m", 0.0, 25.0, "m"),
-        default=0.25,
-        help="map step along the car, m",
-    )
-    p.add_argument(
-        "--dy-m",
-        type=_number("--dy-m", 0.0, 5.0, "m"),
-        default=0.1,
-        help="map step across the car, m",
-    )
-    p.add_argument(
-        "--tol-m",
-        type=_number("--tol-m", 0.0, 1.0, "m"),
-        default=0.01,
-        help="the worst point is located to this, m",
-    )
+    for flag, hi, default, what in (
+        ("--dx-m", 25.0, 0.25, "map step along the car, m"),
+        ("--dy-m", 5.0, 0.1, "map step across the car, m"),
+        ("--tol-m", 1.0, 0.01, "the worst point is located to this, m"),
+    ):
+        p.add_argument(flag, type=_number(flag, 0.0, hi, "m"), default=default, help=what)
     p.add_argument("--points-file", help="named floor points CSV (default: <vehicle>_points.csv)")
     _definition_arg(p)
     _out_arg(p, help_text="CSV file of the map (default: standard output)")
     _out_arg(p, "--worst-out", "CSV file of the worst point per speed")
-    p.set_defaults(func=_cmd_map)
 
-    p = _add_command(
-        sub,
-        "chart",
-        "design chart: ride index and flexible/rigid ratio over a mode parameter x speed",
-    )
+
+def _chart_options(p) -> None:
     _model_args(p)
     p.add_argument(
         "--parameter",
@@ -888,7 +882,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--values", default="6:16:0.25", help="'first:last:step' or a comma-separated list"
     )
     _spectrum_arg(p)
-    _coherence_arg(p)
+    _coherence_arg(p, "partial")
     _speeds_arg(p, "90:396:3")
     _points_args(p, "candidate worst points: names or x,y in m")
     _definition_arg(p)
@@ -900,14 +894,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _out_arg(p, help_text="CSV file of the chart (default: standard output)")
     _out_arg(p, "--minimum-out", "CSV file of the minimum frequency per speed")
-    p.set_defaults(func=_cmd_chart)
 
-    p = _add_command(sub, "explore", "interactive explorer in the browser (a local web app)")
-    p.add_argument(
-        "--vehicle",
-        help="vehicle parameter CSV; its _modes and _points files beside it (default: the "
-        "shipped series-100 car, railride data vehicles/shinkansen100.csv)",
-    )
+
+def _explore_options(p) -> None:
+    p.add_argument("--vehicle", help=_VEHICLE_HELP + "; its _modes and _points files beside it")
     p.add_argument("--modes", help="flexible-mode CSV (default: <vehicle>_modes.csv)")
     p.add_argument("--port", type=_count("--port"), default=5006, help="TCP port")
     p.add_argument(
@@ -920,16 +910,72 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         help="BLAS threads of the server (0: numpy's default)",
     )
-    p.set_defaults(func=_cmd_explore)
 
-    p = _add_command(sub, "data", "path of the data files railride ships (vehicles, spectra)")
+
+def _data_options(p) -> None:
     p.add_argument(
         "relative",
         nargs="?",
         help="a file inside the data folder, e.g. vehicles/shinkansen100.csv (default: print "
         "the folder itself)",
     )
-    p.set_defaults(func=_cmd_data)
+
+
+#: Every command: name, one-line help, the function adding its options, the function running it.
+_COMMANDS = (
+    (
+        "modes",
+        "natural frequencies, damping ratios and names of the modes",
+        _modes_options,
+        _cmd_modes,
+    ),
+    ("psd", "acceleration PSD at floor points for one speed and track", _psd_options, _cmd_psd),
+    ("sweep", "ride index at floor points against speed (Figs. 12-15)", _sweep_options, _cmd_sweep),
+    (
+        "simulate",
+        "time-domain run over a random track: floor accelerations, EN 12299",
+        _simulate_options,
+        _cmd_simulate,
+    ),
+    ("map", "ride index over the whole floor and its worst point", _map_options, _cmd_map),
+    (
+        "chart",
+        "design chart: ride index and flexible/rigid ratio over a mode parameter x speed",
+        _chart_options,
+        _cmd_chart,
+    ),
+    (
+        "explore",
+        "interactive explorer in the browser (a local web app)",
+        _explore_options,
+        _cmd_explore,
+    ),
+    ("data", "path of the data files railride ships (vehicles, spectra)", _data_options, _cmd_data),
+)
+
+#: The top-level help's description (plain text: the module docstring is reStructuredText).
+_DESCRIPTION = textwrap.fill(
+    "railride: ride comfort of a railway car with a flexible car body, in the frequency "
+    "domain (track spectra, rail coherence, EN 12299 ride indices). Every command writes CSV; "
+    "'railride <command> --help' shows its options, defaults and examples.",
+    width=78,
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``railride`` argument parser: every command, its options, defaults and examples.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
+    parser = _Parser(prog="railride", description=_DESCRIPTION, formatter_class=_Help)
+    parser.add_argument("--version", action="version", version=f"railride {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="command")
+    for name, help_text, add_options, run in _COMMANDS:
+        p = _add_command(sub, name, help_text)
+        add_options(p)
+        p.set_defaults(func=run)
     return parser
 
 
@@ -966,6 +1012,7 @@ def main(argv: list[str] | None = None) -> int:
     command = args.command
     try:
         _check_outputs(args)
+        _default_vehicle(args)
         if command in ("psd", "sweep", "simulate", "map", "chart") and not args.points_file:
             default = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
             args.points_file = str(default) if default.is_file() else None
