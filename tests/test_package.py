@@ -143,3 +143,20 @@ def test_no_committed_file_names_a_path_outside_the_repository():
             if any(p in line for p in patterns):
                 found.append(f"{name}:{number}: {line.strip()[:80]}")
     assert not found, "\n".join(found)
+
+
+def test_version_has_a_dated_changelog_section_and_the_citation_agrees(capsys):
+    # Oracle: the version is defined once (railride.__version__); the CHANGELOG's section for it
+    # carries an ISO date and CITATION.cff names the same version.
+    import re
+
+    from railride import __version__
+    from railride.cli import main
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"railride {__version__}"
+    changelog = (ROOT / "CHANGELOG.md").read_text()
+    assert re.search(
+        rf"^## {re.escape(__version__)} - \d{{4}}-\d{{2}}-\d{{2}}$", changelog, re.MULTILINE
+    )
+    assert f"\nversion: {__version__}\n" in (ROOT / "CITATION.cff").read_text()

@@ -1,3 +1,3 @@
 """railride: frequency-domain ride comfort of railway vehicles with flexible car bodies."""
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
