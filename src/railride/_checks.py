@@ -27,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .units import KMH_PER_M_S
+
 __all__ = [
     "MAX_SPEEDS",
     "MAX_SPEED_KMH",
@@ -57,7 +59,7 @@ MAX_SPEEDS: int = 100_000
 MAX_SPEED_KMH: float = 600.0
 
 #: :data:`MAX_SPEED_KMH` in m/s.
-MAX_SPEED_M_S: float = MAX_SPEED_KMH / 3.6
+MAX_SPEED_M_S: float = MAX_SPEED_KMH / KMH_PER_M_S
 
 
 def _show(value: object, limit: int = 80) -> str:

@@ -29,6 +29,7 @@ from .frf import modes
 from .model import Model, build_variant
 from .parameters import with_overrides
 from .studies import Evaluator
+from .units import KMH_PER_M_S
 
 __all__ = ["CHART_PARAMETERS", "design_chart", "in_situ_frequency", "minimum_frequency"]
 
@@ -129,7 +130,7 @@ def design_chart(
                         "f_insitu_damped_hz": f_dmp,
                         "coherence": coh,
                         "v_m_s": speeds,
-                        "v_kmh": speeds * 3.6,
+                        "v_kmh": speeds * KMH_PER_M_S,
                         "point": [names[k] for k in worst],
                         "x_m": [base.points[names[k]].x_m for k in worst],
                         "y_m": [base.points[names[k]].y_m for k in worst],

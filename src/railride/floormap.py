@@ -33,6 +33,7 @@ from .grid import FrequencyGrid
 from .model import BODY_PARTS, Model
 from .response import band_integrals_by_coherence, wheel_transfer
 from .ride import DEFINITIONS, PAPER_DEFINITION, ride_index_weight
+from .units import KMH_PER_M_S
 
 __all__ = ["FloorResponse", "floor_grid", "floor_map", "floor_response", "worst_point"]
 
@@ -363,7 +364,7 @@ def worst_point(
                 )
                 best = max(best, _refine(fr, coh, iv, box, tol_m))
             ms_best, x, y = best
-            rows.append((coh, v, v * 3.6, x, y, float(d.from_mean_square(ms_best))))
+            rows.append((coh, v, v * KMH_PER_M_S, x, y, float(d.from_mean_square(ms_best))))
     out = pd.DataFrame(rows, columns=["coherence", "v_m_s", "v_kmh", "x_m", "y_m", "index"])
     out["definition"] = fr.definition
     return out
@@ -399,7 +400,7 @@ def floor_map(
                     {
                         "coherence": coh,
                         "v_m_s": v,
-                        "v_kmh": v * 3.6,
+                        "v_kmh": v * KMH_PER_M_S,
                         "x_m": gx.ravel(),
                         "y_m": gy.ravel(),
                         "index": idx[iv],

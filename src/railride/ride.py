@@ -40,6 +40,7 @@ from .response import (
     wheel_transfer,
 )
 from .track import TrackSpectrum
+from .units import KMH_PER_M_S
 
 __all__ = [
     "DEFINITIONS",
@@ -398,7 +399,7 @@ def ride_sweep(
             "coherence": np.repeat(np.array(list(ms), dtype=object), npt * nv),
             "point": np.tile(np.repeat(np.array(names, dtype=object), nv), nc),
             "v_m_s": v_col,
-            "v_kmh": v_col * 3.6,
+            "v_kmh": v_col * KMH_PER_M_S,
             "index": values.transpose(0, 2, 1).ravel(),
             "definition": definition,
             "unit": d.unit,

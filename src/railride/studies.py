@@ -56,6 +56,7 @@ from .parameters import (
 )
 from .response import band_integrals_by_coherence, wheel_transfer
 from .ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_index_weight, ride_sweep
+from .units import KMH_PER_M_S
 
 __all__ = [
     "DEFAULTS",
@@ -218,8 +219,8 @@ class Scenario:
 
     @property
     def speeds_m_s(self) -> np.ndarray:
-        """The speeds, m/s (``speeds_kmh / 3.6``)."""
-        return np.asarray(self.speeds_kmh) / 3.6
+        """The speeds, m/s (from :attr:`speeds_kmh`, km/h)."""
+        return np.asarray(self.speeds_kmh) / KMH_PER_M_S
 
     def load(self, root: str | Path = ".") -> tuple[Model, tuple, dict, trk.TrackSpectrum]:
         """The model, its floor-motion parts, the chosen points and the spectrum.
@@ -690,7 +691,7 @@ class Evaluator:
         """
         names = list(self.points)
         params = [c for c in designs.columns if c != "scenario"]
-        v_kmh = np.asarray(self.speeds_m_s) * 3.6
+        v_kmh = np.asarray(self.speeds_m_s) * KMH_PER_M_S
         out = []
         for row in designs.itertuples(index=False):
             values = dict(zip(designs.columns, row))

@@ -43,6 +43,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._checks import check_array, check_array_1d, check_number, check_path
+from .units import KMH_PER_M_S
 
 __all__ = [
     "COHERENCE_MODELS",
@@ -718,7 +719,7 @@ def check_coverage(
         raise ValueError(
             f"{label}spectrum {spectrum.name!r} ({spectrum.source}) is defined for "
             f"{lo:g} <= n_cyc_per_m <= {hi:g} cycle/m, but {f_lo:.3g}-{f_hi:.3g} Hz at "
-            f"{v_lo:.4g}-{v_hi:.4g} m/s ({v_lo * 3.6:.4g}-{v_hi * 3.6:.4g} km/h) needs n = f/v from "
+            f"{v_lo:.4g}-{v_hi:.4g} m/s ({v_lo * KMH_PER_M_S:.4g}-{v_hi * KMH_PER_M_S:.4g} km/h) needs n = f/v from "
             f"{need_lo:.4g} to {need_hi:.4g} cycle/m: extend the table to that range"
         )
 

@@ -25,6 +25,8 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 
+from railride.units import KMH_PER_M_S
+
 __all__ = ["ConfigError", "check_config", "figures_settings"]
 
 #: Speeds per sweep without railride importable (railride._checks.MAX_SPEEDS otherwise).
@@ -146,9 +148,9 @@ def _check_files(config: Mapping, speeds_m_s: list[float]) -> None:
         (
             "psd.f_min_hz-psd.f_max_hz at psd.v_kmh and fig05.speeds_kmh",
             psd,
-            [v / 3.6 for v in [psd["v_kmh"], *config["fig05"]["speeds_kmh"]]],
+            [v / KMH_PER_M_S for v in [psd["v_kmh"], *config["fig05"]["speeds_kmh"]]],
         ),
-        ("fig09.f_min_hz-fig09.f_max_hz at fig09.v_kmh", config["fig09"], [config["fig09"]["v_kmh"] / 3.6]),
+        ("fig09.f_min_hz-fig09.f_max_hz at fig09.v_kmh", config["fig09"], [config["fig09"]["v_kmh"] / KMH_PER_M_S]),
     ]  # fmt: skip
     for where, band, speeds in uses:
         _load(

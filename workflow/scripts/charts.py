@@ -6,6 +6,7 @@ Params: ``opts`` (config ``studies.charts``), ``spectrum``, ``grid``, ``ride_ind
 from _common import load_vehicle_points, save_figure, start_log, write_outputs  # noqa: I001
 
 import matplotlib
+from railride.units import KMH_PER_M_S
 
 matplotlib.use("Agg")
 
@@ -27,7 +28,7 @@ base = Evaluator(
     vehicle,
     {p: points[p] for p in o["points"]},
     by_name(sm.params.spectrum),
-    np.asarray(parse_speeds_kmh(o["speeds_kmh"])) / 3.6,
+    np.asarray(parse_speeds_kmh(o["speeds_kmh"])) / KMH_PER_M_S,
     (o["coherence"],),
     sm.params.ride_index,
     grid=tuple(sorted(sm.params.grid.items())),

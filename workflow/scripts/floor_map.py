@@ -6,6 +6,7 @@ Params: ``opts`` (config ``studies.floor_map``), ``spectrum``, ``grid``, ``ride_
 from _common import load_vehicle_points, save_figure, start_log, write_outputs  # noqa: I001
 
 import matplotlib
+from railride.units import KMH_PER_M_S
 
 matplotlib.use("Agg")
 
@@ -23,7 +24,7 @@ log = start_log(sm)
 o = sm.params.opts
 vehicle, points = load_vehicle_points(sm)
 model = build_model(vehicle)
-speeds = np.asarray(o["speeds_kmh"], dtype=float) / 3.6
+speeds = np.asarray(o["speeds_kmh"], dtype=float) / KMH_PER_M_S
 grid = ride_grid(model, v_min_m_s=float(speeds.min()), **sm.params.grid)
 fr = floor_response(
     model, grid, by_name(sm.params.spectrum), speeds, o["coherence"], sm.params.ride_index

@@ -13,6 +13,7 @@ import pandas as pd
 from railride.sensitivity import design, indices, load_sheet, shard
 from railride.studies import Evaluator
 from railride.track import by_name
+from railride.units import KMH_PER_M_S
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = start_log(sm)
@@ -30,7 +31,7 @@ elif sm.rule == "sensitivity_shard":
         vehicle,
         {p: points[p] for p in sheet.point_names},
         by_name(sm.params.spectrum),
-        np.asarray(sheet.speeds_kmh) / 3.6,
+        np.asarray(sheet.speeds_kmh) / KMH_PER_M_S,
         (sheet.coherence,),
         sheet.definition,
         grid=sheet.grid,

@@ -57,6 +57,7 @@ from bokeh.plotting import figure
 from .. import track as trk
 from ..parameters import PARAMETER_SPEC, FloorPoint, ParameterError, Vehicle
 from ..ride import DEFINITIONS, PAPER_DEFINITION
+from ..units import KMH_PER_M_S
 from .engine import (
     BODIES,
     Explorer,
@@ -392,7 +393,7 @@ class ExplorerApp:
             width=120,
         )
         self.coherence_select.on_change("value", self._on_coherence)
-        speeds = self.ex.speeds_m_s * 3.6
+        speeds = self.ex.speeds_m_s * KMH_PER_M_S
         step = float(np.round(np.min(np.diff(speeds)), 9)) if speeds.size > 1 else 1.0
         self.speed_control = _Control(
             "v_kmh",
@@ -434,7 +435,10 @@ class ExplorerApp:
             tools="pan,box_zoom,wheel_zoom,reset,save,hover",
             # ranges set by the server (from the data, moved only when they must): no
             # automatic range recomputed, and sent back to the server, on every change
-            x_range=(float(self.ex.speeds_m_s.min() * 3.6), float(self.ex.speeds_m_s.max() * 3.6)),
+            x_range=(
+                float(self.ex.speeds_m_s.min() * KMH_PER_M_S),
+                float(self.ex.speeds_m_s.max() * KMH_PER_M_S),
+            ),
             y_range=(0.0, 1.0),
         )
         self.psd = figure(
@@ -673,7 +677,7 @@ class ExplorerApp:
             v = float(raw)
         except ValueError:
             v = float("nan")
-        speeds = self.ex.speeds_m_s * 3.6
+        speeds = self.ex.speeds_m_s * KMH_PER_M_S
         if not speeds.min() * (1 - 1e-12) <= v <= speeds.max() * (1 + 1e-12):
             self._refuse(
                 f"speed = {raw!r}: expected {speeds.min():g} <= v <= {speeds.max():g} km/h "
@@ -752,7 +756,7 @@ class ExplorerApp:
             name, text = f"{stem}_ride_index.csv", to_csv_text(curves_table(shown, self.coherence))
         else:
             name = f"{stem}_psd_{self.v_kmh:g}kmh.csv"
-            text = to_csv_text(psd_table(shown, self.v_kmh / 3.6, self.coherence))
+            text = to_csv_text(psd_table(shown, self.v_kmh / KMH_PER_M_S, self.coherence))
         n = (self.download.data.get("n") or [0])[0] + 1
         self.download.data = {"filename": [name], "text": [text], "n": [n]}
 
@@ -810,7 +814,7 @@ class ExplorerApp:
 
     def _push_all(self) -> None:
         file = self._file_result(self.point, self.spectrum)
-        v_kmh = self.ex.speeds_m_s * 3.6
+        v_kmh = self.ex.speeds_m_s * KMH_PER_M_S
         scenarios = [("current", self.result)]
         if self._shown_changed("ride", (self.point, self.spectrum, self.coherence)):
             scenarios.append(("file", file))
@@ -870,7 +874,7 @@ class ExplorerApp:
         return rows
 
     def _push_speed(self) -> None:
-        v = self.v_kmh / 3.6
+        v = self.v_kmh / KMH_PER_M_S
         rows = self._comfort_rows("current", self.result, v)
         key = (self.point, self.spectrum, self.coherence, self.v_kmh)
         if self._shown_changed("psd", key):

@@ -54,6 +54,7 @@ from ..response import (
     wheelset_distances,
 )
 from ..ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_index_weight
+from ..units import KMH_PER_M_S
 
 __all__ = [
     "BODIES",
@@ -604,7 +605,7 @@ def curves_table(results: dict, coherence: str) -> pd.DataFrame:
                         "x_m": res.point.x_m,
                         "y_m": res.point.y_m,
                         "v_m_s": res.speeds_m_s,
-                        "v_kmh": res.speeds_m_s * 3.6,
+                        "v_kmh": res.speeds_m_s * KMH_PER_M_S,
                         "index": res.index(body, coherence),
                         "definition": d.name,
                         "unit": d.unit,
@@ -646,7 +647,7 @@ def psd_table(results: dict, v_m_s: float, coherence: str) -> pd.DataFrame:
                         "point": res.point.name,
                         "x_m": res.point.x_m,
                         "y_m": res.point.y_m,
-                        "v_kmh": v_m_s * 3.6,
+                        "v_kmh": v_m_s * KMH_PER_M_S,
                         "f_hz": f,
                         "psd_m2_s4_per_hz": psd,
                     }

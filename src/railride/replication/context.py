@@ -36,6 +36,7 @@ from ..parameters import (
 )
 from ..response import output_psd, wheel_transfer
 from ..ride import PAPER_DEFINITION, ride_grid, ride_sweep, speed_grid
+from ..units import KMH_PER_M_S
 
 __all__ = [
     "BODIES",
@@ -62,10 +63,10 @@ COHERENCES = ("correlated", "uncorrelated", "partial")
 V_WORST = 83.0  # m/s: the paper's 298.8 km/h
 
 
-V_PSD = 300 / 3.6  # m/s: "a train speed of 300 km/h" (Sec. 4.1)
+V_PSD = 300 / KMH_PER_M_S  # m/s: "a train speed of 300 km/h" (Sec. 4.1)
 
 
-KMH = 3.6
+KMH = KMH_PER_M_S
 
 
 #: Car-body variants the claims compare: (bending modes, torsion modes, parts of the floor
