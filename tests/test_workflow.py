@@ -195,3 +195,84 @@ def test_config_schema_and_library_agree():
         Context().speeds_m_s,
         speed_grid(s["min_m_s"], s["max_m_s"], s["step_m_s"], s["include_m_s"]),
     )
+
+
+@pytest.fixture(scope="module")
+def report_page(run):
+    """results/report.html of the reduced run, open in headless Chromium (1280 x 900 px)."""
+    pytest.importorskip("playwright.sync_api", reason="Playwright not installed")
+    from railride.explore.testing import find_chromium, launch_chromium
+
+    executable = find_chromium()
+    if executable is None:
+        pytest.skip("no Chromium browser on this machine (apt-get install chromium)")
+    report = run / "results" / "report.html"
+    proc = _snakemake(run, "--configfile", "reduced.yaml", "--report", str(report))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = launch_chromium(pw, executable)
+        page = browser.new_page(viewport={"width": 1280, "height": 900})
+        page.goto(report.as_uri())
+        page.wait_for_selector(".prose h1", timeout=120_000)
+        page.root = run  # the tree the report was made in
+        yield page
+        browser.close()
+
+
+def test_report_opens_with_its_title_in_view(report_page):
+    # The report template centres the landing page in a window-high box: a page taller than
+    # the window cannot be scrolled to its top (the title sat at y = -4,631 px).
+    box = report_page.locator(".prose h1").first.bounding_box()
+    assert box is not None and 0 <= box["y"] and box["y"] + box["height"] <= 900
+    assert "replication of a Shinkansen series-100" in report_page.locator(".prose h1").inner_text()
+    landing = report_page.locator(".prose").first
+    last = landing.locator("pre").last.bounding_box()  # the rerun commands close the page
+    assert last is not None and last["y"] + last["height"] <= 900
+    text = landing.inner_text()
+    assert "statements of the paper checked" in text and "verdict table" in text
+
+
+def test_report_has_no_rst_system_message(report_page):
+    # docutils renders an RST error (e.g. |x| read as a substitution) as a "System Message"
+    assert "System Message" not in report_page.content()
+    captions = report_page.evaluate("Object.values(results).map(r => r.caption || '')")
+    assert captions and not [c for c in captions if "system-message" in c or "System Message" in c]
+
+
+def _menu_home(nav) -> None:
+    home = nav.locator("nav ol li a").first  # the breadcrumb's home icon, once off the top
+    if home.count():
+        home.click()
+
+
+def test_report_reaches_every_section_and_item(report_page):
+    # Oracle: the report's own index (its `categories` and `results` objects): every category
+    # and subcategory is reached from the menu and shows every one of its items (their labels).
+    page = report_page
+    categories = page.evaluate("categories")
+    labels = page.evaluate(
+        "Object.fromEntries(Object.entries(results).map(([k, r]) => [k, r.labels]))"
+    )
+    assert {"Figures", "Tables", "Validation"} <= set(categories)
+    nav = page.locator("nav").first
+    for category, subcategories in categories.items():
+        for sub, items in subcategories.items():
+            _menu_home(nav)
+            nav.get_by_text(category, exact=True).click()
+            if len(subcategories) > 1:  # a single subcategory opens directly
+                nav.get_by_text(sub, exact=True).click()
+            nav.locator("a[iconname=eye]").first.wait_for()
+            shown = nav.inner_text()
+            for item in items:
+                missing = [v for v in (labels[item] or {}).values() if str(v) not in shown]
+                assert not missing, (category, sub, item, missing)
+    # the verdict table is an item of its own, one row a claim
+    _menu_home(nav)
+    nav.get_by_text("Validation", exact=True).click()
+    nav.locator("tr", has_text="verdict").locator("a[iconname=eye]").click()
+    frame = page.frame_locator("iframe").first
+    frame.locator("table").wait_for()
+    n_claims = len(pd.read_csv(page.root / "results" / "report" / "verdict.csv"))
+    assert n_claims > 0 and frame.locator("tbody tr").count() == n_claims

@@ -18,7 +18,12 @@ import pandas as pd
 import pytest
 
 from railride.replication.figures import table3, table3_markdown
-from railride.replication.report import VERDICT_COLUMNS, verdict_table
+from railride.replication.report import (
+    VERDICT_COLUMNS,
+    verdict_page,
+    verdict_summary_rst,
+    verdict_table,
+)
 from railride.report import markdown_page
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -68,14 +73,18 @@ def test_table3_page_is_an_html_table_with_the_flagged_frequencies_in_bold(vehic
     assert page == markdown_page(table3_markdown(t, 15.12, 1.6), "Table 3")
 
 
-def test_landing_page_renders_the_verdict_table(tmp_path, monkeypatch):
+def test_landing_page_renders_the_headline_with_rst_special_characters(tmp_path, monkeypatch):
     jinja2 = pytest.importorskip("jinja2")
     from docutils.core import publish_parts
 
-    verdict = tmp_path / "results" / "report" / "verdict.csv"
-    verdict.parent.mkdir(parents=True)
-    verdict_table(_validation(), CLAIMS).to_csv(verdict, index=False)
-    monkeypatch.chdir(tmp_path)  # the page names results/report/verdict.csv
+    # a statement with |x| (read as a substitution before 0.2.0) and other RST markup
+    validation = _validation(statement=["|f| at *A*", "index at F, rigid", "ratio_ `E`"])
+    table = verdict_table(validation, CLAIMS)
+    table.loc[0, "verdict"] = "not |reproduced|_"
+    summary = tmp_path / "results" / "report" / "summary.rst"
+    summary.parent.mkdir(parents=True)
+    summary.write_text(verdict_summary_rst(table))
+    monkeypatch.chdir(tmp_path)  # the page includes results/report/summary.rst
 
     class Category:
         def __init__(self, name):
@@ -86,7 +95,9 @@ def test_landing_page_renders_the_verdict_table(tmp_path, monkeypatch):
 
     names = ["Errata", "Figures", "Tables", "Validation"]
     text = (ROOT / "workflow" / "report" / "workflow.rst").read_text()
+    # the links Snakemake appends: one per category and one per file
     links = "\n" + "\n".join(f".. _{n}: javascript:app.showCategory('{n}')" for n in names)
+    links += "\n.. _verdict.html: javascript:app.showResultInfo('verdict')"
     env = jinja2.Environment(trim_blocks=True, lstrip_blocks=True)
     rst = env.from_string(text + links).render(
         snakemake=snakemake, categories={Category(n): {} for n in names}, files=[]
@@ -94,8 +105,16 @@ def test_landing_page_renders_the_verdict_table(tmp_path, monkeypatch):
     html = publish_parts(rst, writer="html", settings_overrides={"report_level": 2})
     html = html["html_body"]
     assert "system-message" not in html  # no rst warning or error
-    assert "not reproduced" in html and "index at F, rigid" in html
-    assert "showCategory('Validation')" in html
+    assert "3 statements of the paper checked" in html and "not |reproduced|_" in html
+    assert "showCategory('Validation')" in html and "showResultInfo('verdict')" in html
+
+
+def test_verdict_page_shows_every_cell_as_text():
+    table = verdict_table(_validation(statement=["<b>|x|</b>", "b", "c"]), CLAIMS)
+    page = verdict_page(table)
+    assert page.count("<tr>") == 1 + len(table) and "&lt;b&gt;|x|&lt;/b&gt;" in page
+    # the hand-made statuses: one check passed, one failed, one identification passed
+    assert "1 reproduced, 1 reproduced (identification), 1 not reproduced." in page
 
 
 def _dry_run(tree: Path, *targets: str) -> set[str]:

@@ -1,7 +1,7 @@
 # The HTML report (`snakemake --report results/report.html`): its landing page is
-# workflow/report/workflow.rst (the Snakefile's global `report:`), which renders the verdict
-# table written here from the validation result, at report time (so it always shows the
-# table the last run produced).
+# workflow/report/workflow.rst (the Snakefile's global `report:`), short enough to fit the
+# report's window; it includes the headline counts written here (results/report/summary.rst).
+# The verdict table is a report item of its own (category Validation).
 
 
 rule verdict:
@@ -11,6 +11,13 @@ rule verdict:
         lib=LIB_REPORT,
     output:
         csv="results/report/verdict.csv",
+        html=report(
+            "results/report/verdict.html",
+            caption="../report/verdict.rst",
+            category="Validation",
+            labels={"table": "verdict (one row a claim)"},
+        ),
+        summary="results/report/summary.rst",
     log:
         "results/logs/verdict.log",
     conda:

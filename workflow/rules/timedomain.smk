@@ -19,7 +19,8 @@ rule fig16:
             "results/figures/fig16.png",
             caption="../report/fig16.rst",
             category="Figures",
-            labels={"figure": "fig16"},
+            subcategory="Beyond the paper: time domain",
+            labels={"figure": "Fig. 16", "file": "figure (PNG)"},
         ),
         pdf="results/figures/fig16.pdf",
     log:

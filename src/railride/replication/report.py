@@ -1,8 +1,9 @@
 """The replication's pages: the validation table (Markdown, HTML) and the report's verdict table.
 
 Pure functions on already-loaded tables; the workflow (``workflow/scripts/``) reads and writes
-the files. The landing page itself is ``workflow/report/workflow.rst``; it includes the verdict
-table that :func:`verdict_table` makes from the validation result.
+the files. The landing page itself is ``workflow/report/workflow.rst``; it includes the
+headline counts of :func:`verdict_summary_rst`, and the verdict table that :func:`verdict_table`
+makes from the validation result is a report item of its own (:func:`verdict_page`).
 """
 
 from __future__ import annotations
@@ -11,13 +12,15 @@ import html
 
 import pandas as pd
 
-from ..report import markdown_table
+from ..report import html_page, html_table, markdown_table, rst_escape, tally
 from .claims import _scores
 
 __all__ = [
     "VERDICT_COLUMNS",
     "render_html",
     "render_markdown",
+    "verdict_page",
+    "verdict_summary_rst",
     "verdict_table",
 ]
 
@@ -230,4 +233,50 @@ def verdict_table(validation: pd.DataFrame, claims: pd.DataFrame | None = None) 
             "verdict": verdict,
         },
         columns=list(VERDICT_COLUMNS),
+    )
+
+
+def verdict_page(table: pd.DataFrame) -> str:
+    """The verdict table as a standalone HTML page (every cell escaped).
+
+    Parameters
+    ----------
+    table : DataFrame
+        The table of :func:`verdict_table`.
+
+    Returns
+    -------
+    str
+        The HTML page: a title, one sentence with the counts, the table.
+    """
+    title = "The paper's claims against this replication"
+    intro = (
+        f"<h1>{html.escape(title)}</h1>\n<p>One row per statement of the paper that a number "
+        "can confirm or refute (data/targets/claims.csv), with the quantity compared in "
+        "brackets; &ldquo;identification&rdquo; marks a claim used to choose an "
+        "interpretation, not an independent check. "
+        f"{html.escape(tally(table['verdict']))}.</p>\n"
+    )
+    return html_page(intro + html_table(list(table.columns), table.to_numpy().tolist()), title)
+
+
+def verdict_summary_rst(table: pd.DataFrame) -> str:
+    """The landing page's headline: how many claims, how many reproduced (reStructuredText).
+
+    Parameters
+    ----------
+    table : DataFrame
+        The table of :func:`verdict_table`.
+
+    Returns
+    -------
+    str
+        One paragraph; the counted words are escaped (:func:`railride.report.rst_escape`).
+        It links ``verdict.html_`` and ``Validation_``, the targets the Snakemake report
+        defines for that file and category.
+    """
+    return (
+        f"**Verdict of the last run.** {len(table)} statements of the paper checked: "
+        f"{rst_escape(tally(table['verdict']))}; the `verdict table <verdict.html_>`_, one row "
+        "per claim, is in Validation_ with the tolerances and the reasons.\n"
     )
