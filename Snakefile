@@ -34,6 +34,7 @@ include: "workflow/rules/studies.smk"  # separate targets (README "Design studie
 
 
 rule all:
+    """The replication: Figs. 3-16, Table 3, the readings scan and the validation pages."""
     default_target: True
     input:
         ALL_TARGETS,

@@ -185,4 +185,4 @@ def test_replication_untouched_and_default_target_plans_no_study(tree, replicati
     for rule in ("study_", "sensitivity", "floor_map", "charts"):
         assert f"rule {rule}" not in text, rule
     assert "rule table3" not in text  # built before the studies and still up to date
-    assert "rule batch_2" in text  # (the dry run does plan the rest: figures are drawn in batches)
+    assert "rule fig09" in text  # (the dry run does plan the rest: one rule per figure)

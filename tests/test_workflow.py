@@ -5,6 +5,7 @@ PNG/PDF signatures), a rerun has nothing to do, and a bad config value stops the
 message naming the key.
 """
 
+import re
 import shutil
 import subprocess
 import sys
@@ -157,6 +158,17 @@ def test_rerun_with_nothing_changed_does_nothing(run):
     proc = _snakemake(run, "--configfile", "reduced.yaml", "-n")
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_forcerun_one_figure_redraws_that_figure_only(run):
+    # one rule per figure: --forcerun fig09 with the default target reruns fig09 (and the
+    # target rule), nothing else; the data it writes are the same bytes
+    before = (run / "results" / "data" / "fig09.csv").read_bytes()
+    proc = _snakemake(run, "--configfile", "reduced.yaml", "--forcerun", "fig09")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = set(re.findall(r"^(\w+)\s+\d+$", proc.stdout + proc.stderr, flags=re.MULTILINE))
+    assert jobs - {"all", "total"} == {"fig09"}, jobs
+    assert (run / "results" / "data" / "fig09.csv").read_bytes() == before
 
 
 @pytest.mark.parametrize(

@@ -146,7 +146,8 @@ def test_one_figure_target_runs_only_what_the_figure_needs(tree):
     assert _dry_run(tree, "fig03") == {"fig03"}
 
 
-def test_the_default_target_draws_in_batches(tree):
+def test_the_default_target_draws_each_item_with_its_own_rule(tree):
+    # one rule per item and no other rule making its files: a rule name means one figure
     jobs = _dry_run(tree)
-    assert {"batch_1", "batch_2", "ride_sweeps", "verdict"} <= jobs
-    assert not jobs & {f"fig{n:02d}" for n in range(3, 16)}
+    assert {"ride_sweeps", "verdict", "table3"} | {f"fig{n:02d}" for n in range(3, 16)} <= jobs
+    assert not {j for j in jobs if j.startswith("batch")}

@@ -1,5 +1,7 @@
 # Software of every rule, for `snakemake --use-conda`; the same pins as environment.txt
 # (the documented route is the venv: python3.11 -m venv .venv && pip install -r environment.txt).
+# railride itself is not installed here: the workflow's scripts put this checkout's src/ first
+# on the path (workflow/scripts/_common.py), the library whose sources the rules track.
 channels:
   - conda-forge
 dependencies:
@@ -12,4 +14,4 @@ dependencies:
       - matplotlib==3.11.2
       - jsonschema==4.26.0
       - markdown==3.11.3
-      - -e ../..
+      - pyyaml==6.0.5

@@ -3,24 +3,26 @@
 # (results/data/, results/tables/) and draws it (railride.replication.plots, style workflow/matplotlibrc)
 # into results/figures/NAME.png and .pdf.
 #
-# Two ways to build the same files, with the same script (byte-identical results):
-#   * one rule per item, named after it: `snakemake --cores 2 fig13` builds fig13 and what it
-#     needs (the ride sweeps), nothing else;
-#   * two batch rules, which the default target uses: each draws several items in one
-#     process, so the interpreter start and the imports (~1 s a process) are paid twice
-#     instead of 15 times. `ruleorder` makes a file target (all, the report) resolve to the
-#     batches; a rule name (figNN, table3, errata) runs that rule.
-# Both call workflow/scripts/figure.py with a list of items.
+# One rule per item, all made from the one definition below and named after the item, so that
+# a rule name means one figure everywhere: `snakemake --cores 2 fig09` builds Fig. 9 and what
+# it needs, `snakemake --cores 2 --forcerun fig09` redraws it within the default target. (Not a
+# wildcard rule: the items write different sets of files, e.g. the modes marked on the PSD
+# figures or Table 3's HTML; and not batches: a file made by two rules needs a ruleorder,
+# which made --forcerun figNN resolve to the batch and do nothing.)
 # Figs. 12-15 select from one shared ride sweep (results/intermediate/ride_sweeps.csv).
 
 
 rule ride_sweeps:
+    """The ride index of every point, body variant and coherence model against speed, once for
+    Figs. 12-15 (railride.replication.figures.ride_sweeps)."""
     input:
         **VEHICLE_INPUTS,
     output:
         ride_sweeps_data=SWEEPS,
     log:
         "results/logs/ride_sweeps.log",
+    benchmark:
+        "results/benchmarks/ride_sweeps.tsv"
     conda:
         CONDA_ENV
     params:
@@ -34,40 +36,20 @@ rule ride_sweeps:
         "../scripts/figure.py"
 
 
-# = `ruleorder: batch_1 > batch_2 > fig03 > ... > errata`, from the lists above
-workflow.ruleorder(*BATCHES, *ITEMS)
-
-
-for _batch, _names in BATCHES.items():
-
-    rule:
-        name:
-            _batch
-        input:
-            **items_inputs(_names),
-        output:
-            **items_outputs(_names, for_report=True),
-        log:
-            f"results/logs/{_batch}.log",
-        conda:
-            CONDA_ENV
-        params:
-            **items_params(_names),
-        script:
-            "../scripts/figure.py"
-
-
 for _name in ITEMS:
 
     rule:
+        f"""{ITEM_DOCS[_name]}"""
         name:
             _name
         input:
             **items_inputs([_name]),
         output:
-            **items_outputs([_name]),
+            **items_outputs([_name], for_report=True),
         log:
             f"results/logs/{_name}.log",
+        benchmark:
+            f"results/benchmarks/{_name}.tsv"
         conda:
             CONDA_ENV
         params:

@@ -6,22 +6,15 @@ SWEEP_FIGURES = ["fig12", "fig13", "fig14", "fig15"]
 ERRATA = "docs/errata.md"
 # the errata page only where docs/ is part of the tree (a copy of the workflow may leave it out)
 ITEMS = FIGURES + ["table3"] + (["errata"] if Path(ERRATA).exists() else [])
-# Two batches, about equal in CPU time (benchmarks/README.md, "Pipeline time"): the second
-# also waits for the ride sweeps, so the two cores are busy about equally long.
-BATCHES = {
-    "batch_1": [
-        "fig03",
-        "fig04",
-        "fig05",
-        "fig07",
-        "fig08",
-        "fig10",
-        "fig11",
-        "table3",
-    ],
-    "batch_2": ["fig06", "fig09", *SWEEP_FIGURES],
+# What each item's rule makes (its docstring, `snakemake --list-rules`).
+ITEM_DOCS = {
+    **{
+        f: f"Fig. {int(f[3:])}: its plotted data and marks (CSV), PNG and PDF."
+        for f in FIGURES
+    },
+    "table3": "Table 3, the averaging frequencies: CSV, Markdown and HTML.",
+    "errata": "The errata page: docs/errata.md as HTML.",
 }
-BATCHES["batch_1"] += [n for n in ITEMS if n not in sum(BATCHES.values(), [])]
 SWEEPS = "results/intermediate/ride_sweeps.csv"
 
 # Report layout: category Figures, one subcategory per section of the paper.

@@ -4,6 +4,8 @@
 
 
 rule readings:
+    """Every claim in every declared reading of the paper (the readings scan): tables, figure
+    and the Markdown section of the validation page."""
     input:
         vehicle=config["vehicle"],
         modes=config["modes"],
@@ -27,6 +29,8 @@ rule readings:
         pdf="results/figures/readings.pdf",
     log:
         "results/logs/readings.log",
+    benchmark:
+        "results/benchmarks/readings.tsv"
     conda:
         CONDA_ENV
     params:

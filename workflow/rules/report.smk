@@ -5,6 +5,8 @@
 
 
 rule verdict:
+    """The verdict table of the last run (CSV, and HTML for the report) and the landing page's
+    headline counts (results/report/summary.rst)."""
     input:
         validation="results/validation.csv",
         claims=CLAIMS,

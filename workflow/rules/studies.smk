@@ -35,11 +35,6 @@ if SENSITIVITY_SHEET:
 STUDY_FIGURE = ["png", "pdf"]
 
 
-def _scenario_inputs(wildcards):
-    s = STUDIES[wildcards.study].scenario(wildcards.scenario)
-    return sorted(set(s.files))
-
-
 wildcard_constraints:
     study="|".join(STUDIES) or "no-study",
     scenario="[A-Za-z0-9][A-Za-z0-9_.-]*",
@@ -47,14 +42,17 @@ wildcard_constraints:
 
 
 rule study_scenario:
+    """One scenario of a design study sheet: its ride-index sweep."""
     input:
         sheet="config/studies/{study}.yaml",
-        files=_scenario_inputs,
+        files=lambda wc: sorted(set(STUDIES[wc.study].scenario(wc.scenario).files)),
         lib=STUDY_LIB,
     output:
         sweep="results/studies/{study}/{scenario}/sweep.csv",
     log:
         "results/logs/studies/{study}/{scenario}.log",
+    benchmark:
+        "results/benchmarks/studies/{study}/{scenario}.tsv"
     conda:
         CONDA_ENV
     threads: 1
@@ -66,6 +64,7 @@ rule study_scenario:
 
 
 rule study_summary:
+    """A design study's summary: every scenario side by side, the worst by speed, a figure."""
     input:
         sheet="config/studies/{study}.yaml",
         sweeps=lambda wc: expand(
@@ -95,6 +94,7 @@ rule study_summary:
 for _name in STUDIES:
 
     rule:
+        f"""The design study {_name} (target: config/studies/{_name}.yaml)."""
         name:
             f"study_{_name}"
         input:
@@ -103,6 +103,7 @@ for _name in STUDIES:
 
 
 rule floor_map:
+    """The ride index over the whole floor, its worst point and a heat map."""
     input:
         **VEHICLE_INPUTS,
         study_lib=STUDY_LIB,
@@ -116,6 +117,8 @@ rule floor_map:
         pdf="results/studies/floor_map/floor_map.pdf",
     log:
         "results/logs/studies/floor_map.log",
+    benchmark:
+        "results/benchmarks/studies/floor_map.tsv"
     conda:
         CONDA_ENV
     threads: 1
@@ -132,6 +135,7 @@ rule floor_map:
 
 
 rule charts:
+    """Design charts: ride index and flexible/rigid ratio over the first bending frequency or damping x speed."""
     input:
         **VEHICLE_INPUTS,
         study_lib=STUDY_LIB,
@@ -147,6 +151,8 @@ rule charts:
         damping_pdf="results/studies/charts/chart_damping.pdf",
     log:
         "results/logs/studies/charts.log",
+    benchmark:
+        "results/benchmarks/studies/charts.tsv"
     conda:
         CONDA_ENV
     threads: 1
@@ -171,6 +177,7 @@ if SENSITIVITY_SHEET:
         sensitivity_indices,
 
     rule sensitivity_design:
+        """The sample design of the Sobol sensitivity study."""
         input:
             sheet=SENSITIVITY_SHEET,
             lib=STUDY_LIB,
@@ -188,6 +195,7 @@ if SENSITIVITY_SHEET:
             "../scripts/sensitivity.py"
 
     rule sensitivity_shard:
+        """One shard of the sensitivity design, evaluated (the part an executor spreads)."""
         input:
             **VEHICLE_INPUTS,
             sheet=SENSITIVITY_SHEET,
@@ -197,6 +205,8 @@ if SENSITIVITY_SHEET:
             values="results/studies/sensitivity/shards/{shard}.csv",
         log:
             "results/logs/studies/sensitivity_shard_{shard}.log",
+        benchmark:
+            "results/benchmarks/studies/sensitivity_shard_{shard}.tsv"
         conda:
             CONDA_ENV
         threads: 1
@@ -211,6 +221,7 @@ if SENSITIVITY_SHEET:
             "../scripts/sensitivity.py"
 
     rule sensitivity_indices:
+        """The Sobol indices from all shards, with their figure."""
         input:
             sheet=SENSITIVITY_SHEET,
             design=rules.sensitivity_design.output.design,
@@ -227,6 +238,8 @@ if SENSITIVITY_SHEET:
             pdf="results/studies/sensitivity/indices.pdf",
         log:
             "results/logs/studies/sensitivity_indices.log",
+        benchmark:
+            "results/benchmarks/studies/sensitivity_indices.tsv"
         conda:
             CONDA_ENV
         threads: 1
@@ -237,12 +250,14 @@ if SENSITIVITY_SHEET:
             "../scripts/sensitivity.py"
 
     rule sensitivity:
+        """The sensitivity study (target)."""
         input:
             rules.sensitivity_indices.output.indices,
             rules.sensitivity_indices.output.png,
 
 
 rule studies:
+    """Every design study (target; not part of the default target)."""
     input:
         [f"results/studies/{s}/summary.png" for s in STUDIES],
         rules.floor_map.output.png,

@@ -7,6 +7,7 @@ FIG16_TARGETS = figure_outputs("fig16") + ["results/data/fig16_psd.csv"]
 
 
 rule fig16:
+    """Fig. 16: time-domain records against the frequency-domain chain (PSD and ride index)."""
     input:
         **VEHICLE_INPUTS,
         simulate_lib="src/railride/simulate.py",
@@ -25,6 +26,8 @@ rule fig16:
         pdf="results/figures/fig16.pdf",
     log:
         "results/logs/fig16.log",
+    benchmark:
+        "results/benchmarks/fig16.tsv"
     conda:
         CONDA_ENV
     params:

@@ -4,6 +4,7 @@
 
 
 rule validation:
+    """The paper's claims against this replication: results/validation.csv, .md and .html."""
     input:
         vehicle=config["vehicle"],
         modes=config["modes"],
@@ -29,6 +30,8 @@ rule validation:
         ),
     log:
         "results/logs/validation.log",
+    benchmark:
+        "results/benchmarks/validation.tsv"
     conda:
         CONDA_ENV
     params:

@@ -17,6 +17,13 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import logging
 import sys
+from pathlib import Path
+
+# The rules run the library of this checkout (src/railride), whose sources they track as
+# inputs (LIB_COMPUTE, workflow/rules/common.smk): first on the path, so that the conda env of
+# workflow/envs/railride.yaml needs only the dependencies, and an installed railride of
+# another version is not used by mistake. (The venv route installs this checkout, editable.)
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src"))
 
 import pandas as pd
 

@@ -1,8 +1,8 @@
 """Figures and tables: for each name in the ``figures`` param, compute its tidy data
 (railride.replication.figures), write every data output (``{name}_data``, ``{name}_modes``, ...) and, for a
 figure, draw it (railride.replication.plots, style = the ``style`` input) and save PNG and PDF from the
-same Figure. One process serves all the names of its rule: a batch of figures pays the
-interpreter start and the imports once.
+same Figure. Each item's rule (workflow/rules/figures.smk) names one item; the ride sweeps of
+Figs. 12-15 are the item ``ride_sweeps``.
 
 Every file is written atomically; see ``_compute.compute`` and ``_draw.draw`` for the params.
 """
