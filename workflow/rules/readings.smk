@@ -11,6 +11,7 @@ rule readings:
         modes=config["modes"],
         points=config["points"],
         claims="data/targets/claims.csv",
+        claim_labels="data/targets/claim_labels.csv",
         style=STYLE,
         lib=LIB_COMPUTE + LIB_PLOT + VALIDATION_LIB + READINGS_LIB,
     output:

@@ -13,6 +13,13 @@ from _common import mark_reading, save_figure
 
 from railride.replication import plots as P
 
+FIG08_NOTE = (
+    "The torsion hump at D and F peaks below T1: each wheelset's input alone would peak at the "
+    "mode, but the four wheelsets' inputs, delayed by the wheel and bogie spacing, add with a "
+    "phase that moves the maximum down (the averaging of Sec. 4.1), and the track spectrum "
+    "falls with frequency."
+)
+
 
 def _figure(name, frames, marks):
     data, modes, paper = frames["data"], frames.get("modes"), frames.get("paper")
@@ -22,8 +29,10 @@ def _figure(name, frames, marks):
         return P.psd_speeds(data, frames["averaging"], modes)
     if name == "fig06":
         return P.layout(data)
-    if name in ("fig07", "fig08"):
+    if name == "fig07":
         return P.psd_points(data, modes)
+    if name == "fig08":
+        return P.psd_points(data, modes, [FIG08_NOTE])
     if name == "fig09":
         return P.coherence(data)
     if name == "fig10":

@@ -13,6 +13,7 @@ import time
 
 import matplotlib
 import numpy as np
+import pandas as pd
 
 matplotlib.use("Agg")
 
@@ -65,5 +66,7 @@ write_text(SR.render_scan_markdown(scan, claims, y_frame), sm.output.summary)
 matrix = S.scan_matrix(scan)
 write_csv(matrix, sm.output.data)
 with matplotlib.rc_context(fname=sm.input.style):
-    save_figure(P.readings_scan(matrix), [sm.output.png, sm.output.pdf])
+    labels = pd.read_csv(sm.input.claim_labels, keep_default_na=False)
+    short = dict(zip(labels["id"], labels["label"]))
+    save_figure(P.readings_scan(matrix, short), [sm.output.png, sm.output.pdf])
 log.info("readings: wrote %s and the figure", sm.output.scan)

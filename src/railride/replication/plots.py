@@ -64,6 +64,10 @@ Modes = pd.DataFrame | Sequence[Mapping] | None
 MODE_COLOUR = "#CC79A7"
 
 
+#: Readings scan: pass and fail (Okabe-Ito blue and orange).
+PASS_COLOUR, FAIL_COLOUR = "#0072B2", "#E69F00"
+
+
 #: Colour of the paper's marks.
 PAPER_COLOUR = "0.1"
 
@@ -286,6 +290,25 @@ def _peaks_near_modes(flex: pd.DataFrame, rigid: pd.DataFrame | None, marks, rat
     return peaks
 
 
+def _zoom_peak_label(zoom, f: float, y: float, colour) -> None:
+    """A peak's label in the zoom's upper corner away from the peak, with an arrow to it:
+    written beside the peak it sat on the curve, which fills the zoom's height there."""
+    lo, hi = zoom.get_xlim()
+    right = f < 0.5 * (lo + hi)  # the corner on the far side of the peak
+    zoom.set_ylim(top=1.45 * zoom.get_ylim()[1])  # headroom: the label above the curve
+    zoom.annotate(
+        f"computed peak\n{f:.2f} Hz",
+        (f, y),
+        xytext=(0.97 if right else 0.03, 0.96),
+        textcoords="axes fraction",
+        ha="right" if right else "left",
+        va="top",
+        fontsize=7,
+        color=colour,
+        arrowprops={"arrowstyle": "-", "color": colour, "linewidth": 0.6, "shrinkB": 3},
+    )
+
+
 # ---------------------------------------------------------------------------- Figs. 3, 4
 def psd_comparison(
     frame: pd.DataFrame,
@@ -340,15 +363,18 @@ def psd_comparison(
         if y < 0.05 * top and zoom is not None and zoom.get_xlim()[0] <= f <= zoom.get_xlim()[1]:
             ax = zoom
         ax.plot([f], [y], "o", color=colour[0], markersize=4, zorder=3)
+        if ax is zoom:
+            _zoom_peak_label(zoom, f, y, colour[0])
+            continue
         high = y > 0.6 * ax.get_ylim()[1]  # a label under a tall peak, over a low one
         ax.annotate(
             f"computed peak\n{f:.2f} Hz",
             (f, y),
-            xytext=((-6 if ax is main else 5), (-1 if high else 2)),
+            xytext=(-6, (-1 if high else 2)),
             textcoords="offset points",
-            ha="right" if ax is main else "left",
+            ha="right",
             va="top" if high else "bottom",
-            fontsize=8 if ax is main else 7,
+            fontsize=8,
             color=colour[0],
         )
     _finish(
@@ -503,7 +529,7 @@ def layout(frame: pd.DataFrame) -> Figure:
 
 
 # ---------------------------------------------------------------------------- Figs. 7, 8
-def psd_points(frame: pd.DataFrame, modes: Modes = None) -> Figure:
+def psd_points(frame: pd.DataFrame, modes: Modes = None, notes: Sequence[str] = ()) -> Figure:
     """Figs. 7, 8: PSD at several points; linear (left, with a zoom on the higher modes) and
     logarithmic (right) scale.
 
@@ -514,6 +540,8 @@ def psd_points(frame: pd.DataFrame, modes: Modes = None) -> Figure:
     modes : DataFrame or sequence of mapping, optional
         Car-body modes to mark (:func:`railride.replication.figures.car_body_modes`: ``f_hz`` in Hz and
         ``name``, or mappings with those keys); None: no marks.
+    notes : sequence of str, optional
+        Lines printed under the figure, before the key to the mode lines.
 
     Returns
     -------
@@ -530,7 +558,7 @@ def psd_points(frame: pd.DataFrame, modes: Modes = None) -> Figure:
     )
     body = ", ".join(MODEL_LABELS.get(b, b) for b in dict.fromkeys(frame["body"]))
     handles = axes[0, 1].get_legend_handles_labels()[0]
-    _finish(fig, handles, f"{body}, {_speed_text(frame)}, {_coherence_text(frame)}", (), modes)
+    _finish(fig, handles, f"{body}, {_speed_text(frame)}, {_coherence_text(frame)}", notes, modes)
     return fig
 
 
@@ -610,9 +638,16 @@ def roll_coherence(frame: pd.DataFrame, modes: Modes = None) -> Figure:
     """
     models = list(dict.fromkeys(frame["coherence"]))
     colour = _colours(len(models))
+
+    def label(m):
+        # a zero curve lies on the axis (and is absent from the log panel): its legend entry
+        # would be a line seen nowhere, so it says why
+        peak = frame.loc[frame["coherence"] == m, PSD_R].abs().max()
+        zero = peak <= 1e-12 * frame[PSD_R].abs().max()
+        return COHERENCE_LABELS.get(m, m) + (": zero (no roll input)" if zero else "")
+
     groups = [
-        (frame[frame["coherence"] == m], "-", colour[k], COHERENCE_LABELS.get(m, m))
-        for k, m in enumerate(models)
+        (frame[frame["coherence"] == m], "-", colour[k], label(m)) for k, m in enumerate(models)
     ]
     fig, axes, _zoom = _linear_and_log(
         frame,
@@ -704,10 +739,17 @@ def _speed_marks(ax, marks_kmh: Sequence[float] | None) -> None:
 
 
 def _paper_marks(ax, paper: pd.DataFrame | None, colours: Mapping[str, object]) -> list:
-    """The paper's quoted values (black-edged diamonds) with their numbers; legend handles."""
+    """The paper's quoted values (black-edged diamonds) with their numbers; legend handles.
+
+    The numbers stand in the axes' upper-left corner, joined to their diamonds by thin lines:
+    beside the diamonds, in a white box, they hid the curves that pass there (Fig. 13's rigid
+    D and F over ~300-345 km/h); the upper left is empty in every index-vs-speed figure, the
+    index growing with speed.
+    """
     if paper is None or not len(paper):
         return []
-    for _, r in paper.iterrows():
+    rows = paper.sort_values("index", ascending=False)
+    for k, (_, r) in enumerate(rows.iterrows()):
         ax.plot(
             [r["v_kmh"]],
             [r["index"]],
@@ -719,14 +761,21 @@ def _paper_marks(ax, paper: pd.DataFrame | None, colours: Mapping[str, object]) 
             zorder=5,
         )
         ax.annotate(
-            f"paper: {r['index']:g} ({r['body']}, {r['point']})",
+            f"paper: {r['index']:g} ({r['body']}, {r['point']}, {r['v_kmh']:g} km/h)",
             (r["v_kmh"], r["index"]),
-            xytext=(8, 0),
-            textcoords="offset points",
-            va="center",
+            xytext=(0.02, 0.96 - 0.065 * k),
+            textcoords="axes fraction",
+            ha="left",
+            va="top",
             fontsize=8,
             color=PAPER_COLOUR,
-            bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none"},
+            arrowprops={
+                "arrowstyle": "-",
+                "color": "0.45",
+                "linewidth": 0.5,
+                "shrinkB": 4,
+                "relpos": (1.0, 0.5),
+            },
             zorder=5,
         )
     return [
@@ -874,14 +923,18 @@ def ride_coherence(frame: pd.DataFrame, marks_kmh: Sequence[float] | None = None
     return fig
 
 
-def readings_scan(frame: pd.DataFrame) -> Figure:
+def readings_scan(frame: pd.DataFrame, labels: Mapping[str, str] | None = None) -> Figure:
     """The readings scan: claims (rows, in the table's order) x readings (columns, ranked by
-    independent claims passed), green pass / red fail; identification claims hatched.
+    independent claims passed); pass / fail in Okabe-Ito blue / orange (colour-blind safe, and
+    apart in lightness: they stay apart in grey print); identification claims starred.
 
     Parameters
     ----------
     frame : DataFrame
         The scan of :func:`railride.replication.scan.scan` (one row per claim and reading).
+    labels : mapping of str to str, optional
+        A short statement per claim id (``data/targets/claim_labels.csv``) for the row labels,
+        printed with the id; claims without one are labelled by their id.
 
     Returns
     -------
@@ -895,14 +948,22 @@ def readings_scan(frame: pd.DataFrame) -> Figure:
     grid[frame["id"].map(row).to_numpy(), frame["rank"].to_numpy() - 1] = frame["pass"].astype(
         float
     )
-    fig, axes = _figure(1, 1, figsize=(9.0, 0.13 * n_c + 1.6))
+    fig, axes = _figure(1, 1, figsize=(10.0, 0.15 * n_c + 1.6))
     ax = axes[0, 0]
-    cmap = mpl.colors.ListedColormap(["#c0392b", "#27ae60"])
+    cmap = mpl.colors.ListedColormap([FAIL_COLOUR, PASS_COLOUR])
     ax.imshow(grid, aspect="auto", cmap=cmap, vmin=0, vmax=1, interpolation="nearest")
     ax.set_yticks(range(n_c))
     ident = set(claims.loc[claims["role"] == "identification", "id"])
-    ax.set_yticklabels([f"{c} *" if c in ident else c for c in claims["id"]], fontsize=5.5)
+    labels = labels or {}
+
+    def label(cid: str) -> str:
+        text = f"{labels[cid]} ({cid})" if labels.get(cid) else cid
+        return f"{text} *" if cid in ident else text
+
+    ax.set_yticklabels([label(c) for c in claims["id"]], fontsize=5.5)
     ax.set_xlabel("Reading, ranked by independent claims passed (1 = default)")
-    ax.set_title("Claims x declared readings: green pass, red fail (* identification)", loc="left")
+    ax.set_title(
+        "Claims x declared readings: blue pass, orange fail (* identification)", loc="left"
+    )
     ax.grid(False)
     return fig
