@@ -393,6 +393,8 @@ def _parse_speeds_kmh(text: str):
 
 
 def _cmd_sweep(args) -> int:
+    import numpy as np
+
     from . import track
     from .ride import DEFINITIONS, ride_grid, ride_sweep
 
@@ -422,7 +424,7 @@ def _cmd_sweep(args) -> int:
         table.to_csv(sys.stdout, index=False, float_format="%.8g")
     unit = DEFINITIONS[args.definition].unit
     for (coh, name), part in table.groupby(["coherence", "point"], sort=False):
-        worst = part.loc[part["index"].idxmax()]
+        worst = part.iloc[int(np.argmax(part["index"].to_numpy()))]  # the first maximum
         print(
             f"# {coh} {name}: highest {args.definition} {worst['index']:.4g} {unit} at {worst['v_kmh']:.1f} km/h "
             f"({len(part)} speed{'s' if len(part) != 1 else ''}, grid {grid.size} frequencies)",
@@ -505,7 +507,10 @@ def _cmd_simulate(args) -> int:
     if args.summary:
         write_csv_atomic(table, args.summary)
     for name, part in table.groupby("point", sort=False):
-        values = {r.metric: (r.time_domain, r.frequency_domain) for r in part.itertuples()}
+        values: dict[str, tuple[float, float]] = {
+            str(m): (float(t), float(f))
+            for m, t, f in zip(part["metric"], part["time_domain"], part["frequency_domain"])
+        }
         text = ", ".join(
             f"{label} {values[key][0]:.4g} ({values[key][1]:.4g})"
             for key, label in (

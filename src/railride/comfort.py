@@ -99,7 +99,7 @@ WB_VARIANTS = ("iso8041", "en12299")
 _SQRT_HALF = 1.0 / np.sqrt(2.0)
 
 # f in Hz; None = stage absent.  K in the ISO normalisation (upward step -> 1 at high f).
-_PARAMS = {
+_PARAMS: dict[tuple[str, str | None], dict[str, float | None]] = {
     ("Wb", "iso8041"): dict(
         f1=0.4, f2=100.0, f3=16.0, f4=16.0, Q4=0.55, f5=2.5, Q5=0.9, f6=4.0, Q6=0.95, K=1.024
     ),
@@ -215,7 +215,8 @@ def _check_signal(x, pname):
 def _stages(p: dict):
     """Analogue stages as (b, a) polynomials in s (descending powers), overall gain K
     folded into the last stage.  Each entry: (b, a, corner frequencies in Hz)."""
-    out = []
+    # (numerator, denominator, corner frequencies) per stage
+    out: list[tuple[list[float], list[float], tuple[float, ...]]] = []
     if p.get("f1"):
         w1 = 2 * np.pi * p["f1"]
         out.append(([1.0, 0.0, 0.0], [1.0, w1 / _SQRT_HALF, w1**2], (p["f1"],)))
@@ -227,7 +228,7 @@ def _stages(p: dict):
         if p.get("f3"):
             w3 = 2 * np.pi * p["f3"]
             b = [w4**2 / w3, w4**2]
-            corners = (p["f3"], p["f4"])
+            corners: tuple[float, ...] = (p["f3"], p["f4"])
         else:
             b = [w4**2]
             corners = (p["f4"],)

@@ -39,7 +39,7 @@ import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -559,7 +559,7 @@ class Vehicle:
         """Bogie wheelbase 2*Lw (m)."""
         return 2.0 * self.Lw
 
-    def with_(self, **changes: object) -> Vehicle:
+    def with_(self, **changes: Any) -> Vehicle:
         """A copy with some fields changed, validated again.
 
         Parameters
@@ -575,7 +575,12 @@ class Vehicle:
         return replace(self, **changes)
 
 
-def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle:
+def _field(name: str, value: float) -> dict[str, Any]:
+    """``{name: value}`` as keyword arguments of :func:`dataclasses.replace` (a float field)."""
+    return {name: value}
+
+
+def with_overrides(vehicle: Vehicle, overrides: Mapping[str, Any]) -> Vehicle:
     """A copy of ``vehicle`` with parameters changed, validated like a file (design studies).
 
     Parameters
@@ -600,7 +605,7 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
     check_instance("vehicle", vehicle, Vehicle, "a railride.parameters.Vehicle (load_vehicle)")
     check_instance("overrides", overrides, Mapping, "a mapping of parameter name to value")
     source = f"{vehicle.source} with overrides"
-    scalars: dict[str, float] = {}
+    scalars: dict[str, Any] = {}  # field name -> value (float fields)
     modes = {(m.kind, m.order): m for m in vehicle.modes}
     valid = f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}"
     for key, raw in overrides.items():
@@ -632,13 +637,13 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
                 raw,
                 f"a mode of the vehicle: {sorted(f'{k}{o}' for k, o in modes)}",
             )
-        modes[kind, int(order)] = replace(mode, **{fld: value})
+        modes[kind, int(order)] = replace(mode, **_field(fld, value))
     return replace(vehicle, **scalars, modes=tuple(modes.values()), source=source)
 
 
 def moved_points(
     points: Mapping[str, FloorPoint],
-    overrides: Mapping[str, object],
+    overrides: Mapping[str, Any],
     vehicle: Vehicle | None = None,
 ) -> dict[str, FloorPoint]:
     """A copy of ``points`` with coordinates changed.
@@ -688,7 +693,7 @@ def moved_points(
             raise _fail("points", f"override {key!r}", raw, "a number in m") from None
         if not math.isfinite(value):
             raise _fail("points", f"override {key!r}", raw, "a finite position in m")
-        moved = replace(out[name], **{fld: value})
+        moved = replace(out[name], **_field(fld, value))
         if vehicle is not None:
             vehicle.check_floor(moved.x_m, moved.y_m, f"points: override {key!r}")
         out[name] = moved
@@ -769,7 +774,7 @@ def load_modes(path: str | Path, plausibility: bool = True) -> tuple[FlexibleMod
     path = check_path("modes", path)
     table = _read_csv(path, ("kind", "order", "f_hz", "zeta"))
     modes = []
-    for i, row in table.iterrows():
+    for i, (_, row) in enumerate(table.iterrows()):
         what = f"row {i + 2}"
         order = _number(path, f"{what}: 'order'", row["order"])
         if order != int(order):
@@ -832,7 +837,7 @@ def load_vehicle(
         raise ValueError(f"modes = {str(modes)!r} and rigid=True: give one or the other")
     table = _read_csv(path, ("symbol", "value", "unit"))
     values: dict[str, float] = {}
-    for i, row in table.iterrows():
+    for i, (_, row) in enumerate(table.iterrows()):
         symbol = row["symbol"].strip()
         what = f"row {i + 2}, parameter {symbol!r}"
         if symbol not in PARAMETER_SPEC:
@@ -897,7 +902,7 @@ def load_points(path: str | Path, vehicle: Vehicle | None = None) -> dict[str, F
         check_instance("vehicle", vehicle, Vehicle, "a railride.parameters.Vehicle or None")
     table = _read_csv(path, ("name", "x_m", "y_m"))
     points: dict[str, FloorPoint] = {}
-    for i, row in table.iterrows():
+    for i, (_, row) in enumerate(table.iterrows()):
         name = row["name"].strip()
         if not name:
             raise _fail(str(path), f"row {i + 2}: 'name'", name, "a non-empty name")

@@ -313,6 +313,7 @@ def floor_map(frame: pd.DataFrame, worst: pd.DataFrame, points: pd.DataFrame) ->
         ax.set_ylim(g["y_m"].min() - 0.4, g["y_m"].max() + 0.4)
         ax.grid(False)
     axes[-1, 0].set_xlabel("x from the rear end (m); running direction \u2192")
+    assert mesh is not None  # one panel per point, at least one point
     fig.colorbar(mesh, ax=axes[:, 0].tolist(), label=_ride_label(frame.assign(unit="m/s^2")))
     return fig
 

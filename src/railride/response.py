@@ -456,7 +456,7 @@ class SpeedKernel:
     distances_m: np.ndarray
     spectrum: trk.TrackSpectrum
     blocks: tuple
-    _plan: object = field(repr=False, default=None)
+    _plan: tuple[float, np.ndarray] | None = field(repr=False, default=None)
     _panels: object = field(repr=False, default=None)
 
     @classmethod

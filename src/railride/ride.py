@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -233,7 +234,7 @@ def ride_grid(
     f_max: float = 100.0,
     v_min_m_s: float | None = None,
     delay_rtol: float = DELAY_RTOL,
-    **kw: object,
+    **kw: Any,
 ) -> FrequencyGrid:
     """Peak-resolving grid for ride indices.
 
@@ -415,7 +416,7 @@ def _check_grid(grid) -> None:
 
 
 def frequency_grid(
-    models: Iterable[Model], f_min_hz: float, f_max_hz: float, **options: object
+    models: Iterable[Model], f_min_hz: float, f_max_hz: float, **options: Any
 ) -> FrequencyGrid:
     """A :func:`~railride.grid.peak_grid` refined around the poles of all ``models``.
 

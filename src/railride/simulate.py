@@ -118,6 +118,7 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 import pandas as pd
@@ -790,7 +791,7 @@ def run_track(
     quantity: str = "vertical",
     band_hz: tuple[float, float] = DEFAULT_BAND_HZ,
     fs_min_hz: float | None = None,
-    method: str = "random_phase",
+    method: Literal["random_phase", "gaussian"] = "random_phase",
     start: str = "periodic",
     keep_profiles: bool = False,
     progress: Callable[[int, int], None] | None = None,
@@ -877,8 +878,9 @@ def run_track(
 
     fs, dx, offsets, integer = sample_rate(model, v, fs_min)
     n = round(record_s * fs)
-    n_band = tuple(float(x) for x in trk.spatial_frequency([f_lo, f_hi], v))  # cycle/m
-    rails = tuple(
+    n_lo, n_hi = (float(x) for x in trk.spatial_frequency([f_lo, f_hi], v))  # cycle/m
+    n_band = (n_lo, n_hi)
+    right, left = (
         foh_preemphasis(
             trk.synthesise_profile(
                 spectrum,
@@ -893,6 +895,7 @@ def run_track(
         )
         for side in ("right", "left")
     )
+    rails = (right, left)
     if rails[0].size != n:
         raise AssertionError("profile length differs from the record length")
 

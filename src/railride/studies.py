@@ -39,6 +39,7 @@ import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -137,7 +138,7 @@ def parse_speeds_kmh(
                 raise ValueError
             speeds = first + step * np.arange(count)
         else:
-            items = value if isinstance(value, (list, tuple)) else [value]
+            items: list[Any] = list(value) if isinstance(value, (list, tuple)) else [value]
             if any(isinstance(v, bool) for v in items):
                 raise ValueError
             speeds = np.array([float(v) for v in items])

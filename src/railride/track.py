@@ -1123,7 +1123,8 @@ def input_csd_matrix(
     dtau = tau_in[:, None] - tau_in[None, :]  # tau_i - tau_j (exactly 0 on the diagonal)
     phase = np.exp(-2j * np.pi * f[:, None, None] * dtau[None, :, :])
     full = np.tile(pair, (1, nw, nw))  # pair pattern repeated over wheelset blocks
-    return full * phase
+    matrix: np.ndarray = full * phase  # complex: the phases make it so
+    return matrix
 
 
 # --------------------------------------------------------------------------------------------
@@ -1247,4 +1248,5 @@ def synthesise_profile(
     else:
         zr, zl = one(sv + sc), one(sv + sc)
         z = zr if component == "right" else zl
-    return np.arange(n_samples) * dx, z
+    x: np.ndarray = np.arange(n_samples) * dx
+    return x, z

@@ -5,6 +5,8 @@ SI inside (speeds in m/s); this module is the one place where km/h and m/s are c
 
 from __future__ import annotations
 
+from typing import overload
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -14,6 +16,10 @@ __all__ = ["KMH_PER_M_S", "kmh_to_m_s", "m_s_to_kmh"]
 KMH_PER_M_S = 3.6
 
 
+@overload
+def kmh_to_m_s(v_kmh: float) -> float: ...
+@overload
+def kmh_to_m_s(v_kmh: ArrayLike) -> np.ndarray: ...
 def kmh_to_m_s(v_kmh: ArrayLike) -> np.ndarray | float:
     """Speed in m/s from km/h.
 
@@ -31,6 +37,10 @@ def kmh_to_m_s(v_kmh: ArrayLike) -> np.ndarray | float:
     return float(v) if v.ndim == 0 else v
 
 
+@overload
+def m_s_to_kmh(v_m_s: float) -> float: ...
+@overload
+def m_s_to_kmh(v_m_s: ArrayLike) -> np.ndarray: ...
 def m_s_to_kmh(v_m_s: ArrayLike) -> np.ndarray | float:
     """Speed in km/h from m/s.
 

@@ -7,6 +7,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = ["MISSING_EXTRA", "serve"]
 
 #: What to do when the explorer's web stack (the ``explore`` extra) is not installed.
@@ -24,7 +26,7 @@ def _require_extra() -> None:
             raise ImportError(f"{MISSING_EXTRA} ({exc})") from exc
 
 
-def serve(*args: object, **kwargs: object) -> None:
+def serve(*args: Any, **kwargs: Any) -> None:
     """Start the explorer's web server (see :func:`railride.explore.app.serve`).
 
     Parameters

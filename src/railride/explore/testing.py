@@ -147,6 +147,7 @@ class ExplorerServer(contextlib.AbstractContextManager):
         )
         deadline = time.monotonic() + timeout_s
         self.log: list[str] = []
+        assert self.proc.stdout is not None  # stdout=PIPE
         while time.monotonic() < deadline:
             line = self.proc.stdout.readline()
             if not line:
@@ -161,6 +162,7 @@ class ExplorerServer(contextlib.AbstractContextManager):
         raise RuntimeError(f"railride explore did not start: {''.join(self.log)}")
 
     def _drain(self) -> None:
+        assert self.proc.stdout is not None  # stdout=PIPE
         with contextlib.suppress(ValueError, OSError):
             for line in self.proc.stdout:
                 self.log.append(line)

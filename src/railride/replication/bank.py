@@ -129,7 +129,11 @@ def component_integrals(
     n_sc = 2 * len(spectra)
     # One set of rows for every model and channel: G = sum_w (a + jb)(cos - j sin), so
     # Re G = [a, b].[cos, sin] and Im G = [b, -a].[cos, sin]; rows of zero response are left out.
-    re_rows, im_rows, slots, ii, jj = [], [], [], [], []
+    re_rows: list[np.ndarray] = []
+    im_rows: list[np.ndarray] = []
+    slots: list[tuple[int, int, int]] = []
+    rows_i: list[int] = []
+    rows_j: list[int] = []
     for m, wt in enumerate(wts):
         for c, h in enumerate((wt.common, wt.diff)):
             scale = np.abs(h).max()
@@ -141,12 +145,12 @@ def component_integrals(
             for k, (i, j) in enumerate(pairs):
                 if i in active and j in active:
                     slots.append((m, c, k))
-                    ii.append(first + active.index(i))
-                    jj.append(first + active.index(j))
+                    rows_i.append(first + active.index(i))
+                    rows_j.append(first + active.index(j))
     n_rows = sum(r.shape[1] for r in re_rows)
     # (Nf, 2 Nw, 2 n_rows): the real-part rows, then the imaginary-part rows
     rows = np.ascontiguousarray(np.concatenate(re_rows + im_rows, axis=1).transpose(0, 2, 1))
-    ii, jj = np.array(ii, dtype=int), np.array(jj, dtype=int)
+    ii, jj = np.array(rows_i, dtype=int), np.array(rows_j, dtype=int)
     res = np.empty((speeds.size, len(slots), n_sc, q.shape[1]))
     cross = np.flatnonzero(ii != jj)  # pairs of two rows (none for a left-right symmetric car)
     for start in range(0, speeds.size, block):
@@ -339,7 +343,9 @@ class Bank:
         m = self.model(vehicle, body)
         return self._memo(
             ("grid", id(m)),
-            lambda: ride_grid(m, *self.f_range_hz, v_min_m_s=float(self.speeds_m_s.min())),
+            lambda: ride_grid(
+                m, self.f_range_hz[0], self.f_range_hz[1], v_min_m_s=float(self.speeds_m_s.min())
+            ),
         )
 
     def psd_grid(self, vehicle: Vehicle) -> FrequencyGrid:
@@ -468,10 +474,10 @@ class Bank:
         return i
 
     # ------------------------------------------------------------ spectra
-    def _rows(self, m, body: str) -> tuple[dict, dict]:
+    def _rows(self, m, body: str) -> dict:
         """Every PSD output row of a body: vertical r0/r1 at each x, roll at each x, modal."""
         parts = BODIES[body][2]
-        rows = {}
+        rows: dict[tuple[str, object], np.ndarray] = {}
         for x in self.xs:
             r0 = m.body_vector(x, 0.0, parts)
             rows[("v0", x)] = r0

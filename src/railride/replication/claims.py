@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -209,7 +210,7 @@ def evaluate_claims(
     """
     if ctx is None:
         config = config or {}
-        kw = {}
+        kw: dict[str, Any] = {}  # Context's keyword arguments
         if "vehicle" in config:
             kw["vehicle_csv"] = Path(config["vehicle"])
         if "points" in config:
@@ -230,7 +231,7 @@ def evaluate_claims(
     claims = load_claims(claims_csv or CLAIMS_CSV)
     rows = []
     for _, row in claims.iterrows():
-        value, ok = check_claim(row, ctx)
+        value, ok = check_claim(row.to_dict(), ctx)
         rows.append(
             {
                 "id": row["id"],

@@ -270,7 +270,7 @@ class Context(ClaimContext):
         """The track spectrum (:func:`railride.track.by_name` of ``spectrum``, or the object)."""
         if isinstance(self.spectrum, track.TrackSpectrum):
             return self.spectrum
-        return track.by_name(self.spectrum)
+        return track.by_name(str(self.spectrum))
 
     def model(self, body: str) -> Model:
         """The model of one car-body variant (built once).

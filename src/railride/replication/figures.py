@@ -699,7 +699,7 @@ def car_body_modes(vehicle: Vehicle) -> pd.DataFrame:
                 f"mode {mode.kind} {mode.order}: not found among the coupled modes "
                 f"{list(coupled.index)}"
             )
-        row = coupled.loc[key]
+        row = coupled.loc[key].to_dict()
         f_hz = row["f_damped_hz"] if np.isfinite(row["f_damped_hz"]) else row["f_undamped_hz"]
         rows.append((mode.kind, mode.order, name, mode.f_hz, float(f_hz), float(row["zeta"])))
     return pd.DataFrame(rows, columns=["kind", "order", "name", "f_free_hz", "f_hz", "zeta"])

@@ -17,11 +17,14 @@ from __future__ import annotations
 
 import textwrap
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import matplotlib as mpl
 import numpy as np
 import pandas as pd
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
 
 from ..plots import (
@@ -170,7 +173,9 @@ def _notes(fig: Figure, lines: Sequence[str], width: int = 110) -> None:
     size = 8.0
     height_in = (len(wrapped) * 1.3 * size + 6.0) / 72.0
     frac = min(0.45, height_in / fig.get_figheight())
-    fig.get_layout_engine().set(rect=(0.0, frac, 1.0, 1.0 - frac))
+    engine = fig.get_layout_engine()
+    assert isinstance(engine, ConstrainedLayoutEngine)  # _figure's layout
+    engine.set(rect=(0.0, frac, 1.0, 1.0 - frac))
     fig.text(
         0.012,
         3.0 / 72.0 / fig.get_figheight(),
@@ -183,7 +188,7 @@ def _notes(fig: Figure, lines: Sequence[str], width: int = 110) -> None:
 
 
 # ---------------------------------------------------------------------------- PSD panels
-def _inset_band(marks: list[tuple[float, str]]) -> tuple[float, float] | None:
+def _inset_band(marks: Sequence[tuple[float, ...] | tuple]) -> tuple[float, float] | None:
     """The band of the linear-scale zoom: from between the first two modes to past the last."""
     if len(marks) < 2:
         return None
@@ -212,7 +217,7 @@ def _linear_and_log(
     modes=None,
     inset: bool = True,
     figsize=(7.4, 3.9),
-) -> tuple[Figure, np.ndarray, object]:
+) -> tuple[Figure, np.ndarray, Axes | None]:
     """Two panels of ``y_col`` against frequency: linear (left) and logarithmic (right).
 
     ``groups``: (frame rows, line style, colour, label) per curve. The car-body modes are
@@ -235,7 +240,7 @@ def _linear_and_log(
             ax.set_ylim(bottom=0)
         _mode_lines(ax, modes)
     band = _inset_band(_mode_marks(modes)) if inset else None
-    zoom = None
+    zoom: Axes | None = None
     if band is not None:
         ax = axes[0, 0]
         zoom = ax.inset_axes([0.53, 0.36, 0.45, 0.52])
@@ -411,7 +416,7 @@ def psd_speeds(frame: pd.DataFrame, averaging: pd.DataFrame, modes: Modes = None
     fig, axes = _figure(len(speeds), 1, figsize=(6.4, 2.2 + 1.75 * len(speeds)), sharex=True)
     colour = _colours(1)[0]
     f_lo, f_hi = frame["f_hz"].min(), frame["f_hz"].max()
-    avg_styles = {
+    avg_styles: dict[str, tuple[Any, str]] = {
         "bogie": (":", "bogie-base averaging $f_b$ (Eq. 32)"),
         "wheel": ("--", "wheel-base averaging $f_w$ (Eq. 33)"),
     }

@@ -39,6 +39,7 @@ import itertools
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -87,7 +88,7 @@ class Level:
 
     factor: str
     name: str
-    value: object
+    value: Any  # a number, or a tuple of numbers (the factor says which)
     evidence: str
 
 
@@ -283,7 +284,7 @@ class Reading(tuple):
         except ValueError:
             raise AttributeError(name) from None
 
-    def value(self, factor: str) -> object:
+    def value(self, factor: str) -> Any:
         """The value the reading's level of ``factor`` stands for.
 
         Parameters

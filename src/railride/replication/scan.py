@@ -181,7 +181,7 @@ class ReadingContext(ClaimContext):
     ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         self.touched.add("psd")
         r = self.reading
-        key = (
+        key: tuple = (
             "psd",
             body,
             coherence,

@@ -24,6 +24,7 @@ def render_scan_markdown(
     k = all_readings().index(chosen)
     row = sc[sc["reading"] == k].iloc[0]
     best = int(sc["independent"].max())
+    counts = sc["independent"].value_counts().sort_index(ascending=False)
     top = sc[sc["independent"] == best]
     lines = [
         "## Readings scan",
@@ -46,10 +47,7 @@ def render_scan_markdown(
             "departures rule."
         ),
         "* Independent scores over all readings: "
-        + ", ".join(
-            f"{int(s)}: {int(c)}"
-            for s, c in sc["independent"].value_counts().sort_index(ascending=False).items()
-        )
+        + ", ".join(f"{int(s)}: {int(c)}" for s, c in zip(counts.index, counts))
         + " readings.",
     ]
     best_id = sc.sort_values(["identification_error", "rank"]).iloc[0]
