@@ -10,7 +10,7 @@ rule fig16:
     """Fig. 16: time-domain records against the frequency-domain chain (PSD and ride index)."""
     input:
         **VEHICLE_INPUTS,
-        simulate_lib="src/railride/simulate.py",
+        simulate_lib=["src/railride/simulate.py", "src/railride/simcheck.py"],
         style=STYLE,
         plot_lib=LIB_PLOT,
     output:
