@@ -31,9 +31,11 @@ from railride.explore.engine import (
     SPEEDS_M_S,
     Explorer,
     curves_table,
+    mode_line_labels,
     modes_table,
     psd_table,
     resolution_ratio,
+    short_message,
     vehicle_table,
 )
 from railride.explore.testing import JS_MODEL, JS_READY, ExplorerServer, find_chromium
@@ -159,6 +161,23 @@ def test_a_design_change_reaches_the_page_in_one_bundle(explorer):
     np.testing.assert_array_equal(app.bundle.data["values"][0][c["o"] : c["o"] + c["n"]], index)
 
 
+def test_mode_line_labels_share_one_label_per_cluster():
+    # four bogie modes within 0.2 Hz near 8 Hz, the 1st bending alone at 10.2 Hz
+    f = np.array([8.0, 8.1, 8.16, 8.16, 10.18])
+    names = ["bogie bounce [++]", "bogie bounce [+-]", "bogie pitch [++]", "bogie pitch [-+]"]
+    labels = mode_line_labels(f, [4, 5, 6, 7, 8], [*names, "car-body 1st bending"])
+    assert labels == ["4-7: bogie bounce, bogie pitch", "", "", "", "8: car-body 1st bending"]
+
+
+def test_short_message_leaves_out_the_folder_only():
+    source = "/some/where/data/car.csv with overrides"
+    message = "/some/where/data/car.csv with overrides: override 'ks' = -1: expected > 0"
+    assert (
+        short_message(message, source) == "car.csv with overrides: override 'ks' = -1: expected > 0"
+    )
+    assert short_message("no path here", "car.csv") == "no path here"
+
+
 # ---------------------------------------------------------------------------- browser
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):
@@ -230,6 +249,10 @@ def test_slider_and_dropdown_give_ride_sweep(page, vehicle, points):
     assert ks == pytest.approx(ks0 + step, rel=1e-12)
     element(page, "point", "input_el").select_option("F")
     wait_state(page, "s.point[0] == 'F'")
+    # the x and y controls name F's own position, not the first point's
+    for key, value in (("x_m", points["F"].x_m), ("y_m", points["F"].y_m)):
+        title = js(page, f"return model('slider_{key}').title;")
+        assert title.endswith(f"(point F {value:.6g})"), title
     element(page, "coherence", "input_el").select_option("uncorrelated")
     s = wait_state(page, "s.coherence == 'uncorrelated'")
     assert s["error"] is None and s["overrides"] == {"ks": ks}
@@ -267,10 +290,12 @@ def test_bad_value_is_refused_and_changes_nothing(page, vehicle):
     with pytest.raises(ParameterError) as cli:
         with_overrides(vehicle, {**before["overrides"], "ks": "-1"})
     assert s["error"] == str(cli.value)
+    # the message stands under the refused input, without the vehicle file's folder
     shown = page.evaluate(
-        "() => { " + JS_MODEL + "return view('error').el.shadowRoot.textContent; }"
+        "() => { " + JS_MODEL + "return view('error_ks').el.shadowRoot.textContent; }"
     )
-    assert str(cli.value) in html.unescape(shown)
+    assert short_message(str(cli.value), vehicle.source) in html.unescape(shown)
+    assert str(Path(vehicle.source).parent) not in html.unescape(shown)
     assert s["overrides"] == before["overrides"]
     for n in names:
         after = column(page, n, "index" if n.startswith("ride") else "psd")
@@ -279,6 +304,42 @@ def test_bad_value_is_refused_and_changes_nothing(page, vehicle):
     page.wait_for_function(
         "(t) => { " + JS_MODEL + "return view('text_ks').input_el.value == t; }", arg=text_before
     )
+
+
+def test_the_address_reopens_the_same_design(page, vehicle, points):
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?ks=1300000&point=F&coherence=uncorrelated&v_kmh=250")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert s["error"] is None, s["error"]
+        assert s["overrides"] == {"ks": 1.3e6} and s["point"][0] == "F"
+        assert (s["coherence"], s["v_kmh"]) == ("uncorrelated", 250.0)
+        ref = reference(with_overrides(vehicle, {"ks": 1.3e6}), points["F"], "uncorrelated")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        assert js(other, "return model('slider_ks').value;") == 1.3e6
+        # the page keeps its committed state in its address
+        other.wait_for_function("() => location.search.includes('ks=1300000')")
+        query = dict(pair.split("=") for pair in other.evaluate("location.search")[1:].split("&"))
+        assert query["point"] == "F" and query["coherence"] == "uncorrelated"
+        # the flexible/rigid view: each body's index over the rigid body's, on the same page
+        element(other, "ride_view", "input_el").select_option(label="flexible / rigid")
+        wait_state(other, "s.ride_view == 'ratio'")
+        rigid = reference(
+            with_overrides(vehicle, {"ks": 1.3e6}), points["F"], "uncorrelated", rigid=True
+        )
+        ratio = column(other, "ride_current_flexible", "index")
+        assert rel_err(ratio, ref / rigid) < 2 * RTOL  # two indices, each to RTOL
+        np.testing.assert_array_equal(column(other, "ride_current_rigid", "index"), 1.0)
+        other.wait_for_function("() => location.search.includes('ride_view=ratio')")
+        # a refused parameter in the address: the file's design, and the message says why
+        other.goto(base + "?ks=-1")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert s["overrides"] == {} and "ks" in s["error"]
+    finally:
+        other.close()
 
 
 def test_typed_value_then_export_and_screenshot(page, tmp_path, vehicle, points):

@@ -12,7 +12,8 @@ Named Bokeh models (for scripts and browser tests, ``Bokeh.documents[0].get_mode
 ``file`` or ``current``, body ``flexible`` or ``rigid``), ``slider_<key>`` / ``text_<key>``
 for each control (key as in ``with_overrides``, or ``x_m``, ``y_m``, ``v_kmh``), ``point``,
 ``spectrum``, ``coherence`` (Selects), ``set`` (free ``NAME=VALUE`` box),
-``comfort`` (the comfort table's source; the tables ``comfort_table``, ``modes_table``), ``error`` (a Div), ``state`` (a source whose
+``comfort`` (the comfort table's source; the tables ``comfort_table``, ``modes_table``), ``error`` (a Div
+under the ``set`` box; a slider's refused value shows under it, in ``error_<key>``), ``state`` (a source whose
 ``json`` column holds the committed state: revision, overrides, point, error, timings),
 ``modes`` (the modes table's source), ``reset``, ``export_vehicle``, ``export_modes``,
 ``export_curves``, ``export_psd`` (Buttons), ``download`` (the source a download is sent
@@ -20,51 +21,55 @@ through), ``bundle`` (the source each change's plot and table data arrive throug
 
 The page's copies of the plotted sources, the tables, the state, the plot titles and ranges
 are written by the page itself from ``bundle`` (one message per change, see
-:class:`_Bundle`); the server's copies of those models keep their initial values, and what
+:class:`Bundle`); the server's copies of those models keep their initial values, and what
 is shown is held by :class:`ExplorerApp`. Read them in the page, not on the server.
+
+The page keeps its committed state in its address (``?ks=1300000&point=F&coherence=...``):
+the link reopens the same design (:func:`railride.explore.engine.state_from_query`).
 """
 
 from __future__ import annotations
 
-import functools
 import html
 import json
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from bokeh.application import Application
 from bokeh.application.handlers.function import FunctionHandler
 from bokeh.document import Document
 from bokeh.layouts import column, row
-from bokeh.models import (
+
+# from the defining modules: bokeh.models re-exports them lazily, which type checkers do not see
+from bokeh.models.callbacks import CustomJS
+from bokeh.models.sources import ColumnDataSource
+from bokeh.models.widgets import (
     Button,
-    ColumnDataSource,
-    CustomJS,
-    DataTable,
     Div,
-    LabelSet,
-    NumberFormatter,
     Select,
-    Slider,
-    Span,
-    TableColumn,
     TextInput,
 )
-from bokeh.plotting import figure
 
 from .. import track as trk
-from ..parameters import PARAMETER_SPEC, FloorPoint, ParameterError, Vehicle
+from ..parameters import FloorPoint, ParameterError, Vehicle
 from ..ride import DEFINITIONS, PAPER_DEFINITION
 from ..units import KMH_PER_M_S
+from . import _views as V
+from ._bundle import Bundle, combined
+from ._controls import Control, design_controls, error_div, log_range, nice_range, options
 from .engine import (
     BODIES,
     Explorer,
     curves_table,
+    mode_line_labels,
     modes_table,
     parse_assignment,
     psd_table,
+    short_message,
+    state_from_query,
     to_csv_text,
     vehicle_table,
 )
@@ -81,7 +86,6 @@ DEFAULT_V_KMH = 298.8
 #: export has every node): fewer points, a faster repaint.
 PSD_VIEW_MAX_HZ = 50.0
 
-_COLOURS = {"flexible": "#1f77b4", "rigid": "#d62728"}
 _DOWNLOAD_JS = """
 const d = src.data;
 if (!d.text || d.text.length == 0) { return; }
@@ -95,182 +99,6 @@ setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 1000);
 """
 
 
-_BUNDLE_JS = """
-const d = bundle.data;
-if (!d.meta || d.meta.length == 0) { return; }
-const meta = JSON.parse(d.meta[0]);
-const buf = d.values[0];
-const take = (c) => (c.s !== undefined) ? c.s
-    : new Float64Array(buf.buffer, buf.byteOffset + 8 * c.o, c.n);
-for (const [name, cols] of Object.entries(meta.sources)) {
-  const src = sources[name];
-  const old = src.data;
-  const data = Object.assign({}, old);
-  for (const [col, c] of Object.entries(cols)) { data[col] = take(c); }
-  const table = tables[name];
-  const view = (table === undefined) ? null : Bokeh.index.find_one(table);
-  // a table's cells that changed (bokeh 3.9's table view does not redraw on new values of
-  // the same length; redrawing every row re-styles the whole table: ~20 ms a table)
-  let cells = (view == null || view.grid == null) ? null : [];
-  for (const col of Object.keys(cols)) {
-    if (cells === null) { break; }
-    const j = view.grid.getColumns().findIndex((c) => c.field == col);
-    const a = old[col], b = data[col];
-    if (a == null || a.length != b.length || b.length != view.data.getLength()) { cells = null; }
-    else if (j >= 0) {
-      for (let i = 0; i < b.length; i++) { if (a[i] !== b[i]) { cells.push([i, j]); } }
-    }
-  }
-  src.setv({data: data}, {sync: false});
-  if (view != null && view.grid != null) {
-    if (cells === null) { table.view.change.emit(); }
-    else { for (const [i, j] of cells) { view.grid.updateCell(view.data.index.indexOf(i), j); } }
-  }
-}
-const p = meta.props;
-const set = (obj, attrs) => obj.setv(attrs, {sync: false});
-if (p.ride_title !== undefined) { set(ride.title, {text: p.ride_title}); }
-if (p.psd_title !== undefined) { set(psd.title, {text: p.psd_title}); }
-if (p.ride_y !== undefined) { set(ride.y_range, {start: p.ride_y[0], end: p.ride_y[1]}); }
-if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1]}); }
-if (p.span !== undefined) { set(span, {location: p.span}); }
-if (p.state !== undefined) { set(state, {data: {json: [p.state]}}); }
-"""
-
-
-class _Bundle:
-    """What one callback changes in the plots and tables, sent to the page as one message.
-
-    Bokeh's server sends every changed property as a message of its own (a header, metadata,
-    content and a frame per array); the page then handles each message as a task of its own,
-    and may repaint between them. A design change touched 11 models: 45 WebSocket frames,
-    about 50 ms of the page's main thread before its repaint (benchmarks/README.md). The
-    bundle carries every changed column packed in one float64 array (strings in its JSON
-    metadata) and the changed plot properties; the page's JavaScript (``_BUNDLE_JS``) writes
-    them into the named models without echoing them to the server (``sync: false``). The
-    server's own copies of those models keep their initial (empty) values: what is shown
-    lives in :class:`ExplorerApp` and in the ``bundle`` source.
-    """
-
-    def __init__(self) -> None:
-        self.parts: list[np.ndarray] = []
-        self.n = 0
-        self.sources: dict[str, dict] = {}
-        self.props: dict = {}
-
-    def column(self, source: str, col: str, values) -> None:
-        cols = self.sources.setdefault(source, {})
-        if isinstance(values, np.ndarray):
-            a = np.ascontiguousarray(values, dtype=np.float64).ravel()
-            cols[col] = {"o": self.n, "n": int(a.size)}
-            self.parts.append(a)
-            self.n += a.size
-        else:
-            cols[col] = {"s": list(values)}
-
-    def __bool__(self) -> bool:
-        return bool(self.sources or self.props)
-
-    def data(self) -> dict:
-        values = np.concatenate(self.parts) if self.parts else np.zeros(0)
-        meta = json.dumps({"sources": self.sources, "props": self.props})
-        return {"values": [values], "meta": [meta]}
-
-
-def _combined(method):
-    """Run a callback with the document held and the page's plot updates bundled: its changes
-    reach the page in as few messages as possible (one repaint)."""
-
-    @functools.wraps(method)
-    def wrapper(self, *args):
-        self.doc.hold("combine")
-        try:
-            return method(self, *args)
-        finally:
-            try:
-                self._flush()
-            finally:
-                self.doc.unhold()
-
-    return wrapper
-
-
-def _nice_range(lo: float, hi: float, shown: tuple | None) -> tuple[float, float]:
-    """A linear axis range for data in ``[lo, hi]``: ``shown`` while the data fill more than
-    half of it (the axis does not move on every small design change), else ends rounded
-    outwards to a tenth of a 1-2-5 step."""
-    inside = shown is not None and shown[0] <= lo and hi <= shown[1]
-    if inside and hi - lo > 0.5 * (shown[1] - shown[0]):
-        return shown
-    span = max(hi - lo, 1e-12 * max(abs(hi), 1.0))
-    raw = span / 5.0
-    mag = 10.0 ** np.floor(np.log10(raw))
-    step = next(m * mag for m in (1.0, 2.0, 5.0, 10.0) if m * mag >= raw) / 2.0
-    start = np.floor((lo - 0.05 * span) / step) * step
-    end = np.ceil((hi + 0.05 * span) / step) * step
-    return float(max(start, 0.0) if lo >= 0 else start), float(end)
-
-
-def _log_range(top: float, shown: tuple | None) -> tuple[float, float]:
-    """The PSD axis: from six decades below the peak to 3x above it, the end on a
-    half-decade; kept while the peak stays between 1/10 and 1/1.5 of the shown end."""
-    if shown is not None and shown[1] / 10.0 <= top <= shown[1] / 1.5:
-        return shown
-    end = 10.0 ** (np.ceil(2.0 * np.log10(3.0 * top)) / 2.0)
-    return float(end * 10.0**-6.5), float(end)
-
-
-def _fmt(value: float) -> str:
-    return f"{value:.6g}"
-
-
-class _Control:
-    """A slider and a text box for one value; ``apply(raw)`` is the app's check-and-commit."""
-
-    def __init__(self, key, title, unit, file_value, start, end, step, apply, live=False):
-        self.key = key
-        self.file_value = float(file_value)
-        self.apply = apply
-        self._shown_value, self._shown_text = self.file_value, _fmt(file_value)
-        self.slider = Slider(
-            title=f"{title}, {unit} (file {_fmt(file_value)})",
-            start=start,
-            end=end,
-            step=step,
-            value=float(file_value),
-            name=f"slider_{key}",
-            width=255,
-            show_value=False,
-        )
-        self.text = TextInput(value=_fmt(file_value), name=f"text_{key}", width=100)
-        self.layout = row(self.slider, self.text)
-        self.slider.on_change("value" if live else "value_throttled", self._on_slider)
-        self.text.on_change("value", self._on_text)
-
-    def show(self, value: float) -> None:
-        """Display ``value`` without triggering a recomputation.
-
-        The document is usually held while a callback runs, so the widgets' change callbacks
-        fire later: they recognise the displayed value and do nothing.
-        """
-        value = float(value)
-        self._shown_value, self._shown_text = value, _fmt(value)
-        self.slider.start = min(self.slider.start, value)
-        self.slider.end = max(self.slider.end, value)
-        self.slider.value = value
-        self.text.value = self._shown_text
-
-    def _on_slider(self, attr, old, new) -> None:
-        if new is None or float(new) == self._shown_value:
-            return
-        self.apply(self.key, float(new), self)
-
-    def _on_text(self, attr, old, new) -> None:
-        if new.strip() == self._shown_text:
-            return
-        self.apply(self.key, new.strip(), self)
-
-
 class ExplorerApp:
     """One browser session: the controls, the current design and what is shown.
 
@@ -282,9 +110,14 @@ class ExplorerApp:
         Shared by the server's sessions (its grids and kernels are reused).
     spectrum : str
         Initial track spectrum name.
+    query : dict, optional
+        A shared address's state (:func:`railride.explore.engine.state_from_query`): taken
+        where valid, the rest refused with a message.
     """
 
-    def __init__(self, doc: Document, explorer: Explorer, spectrum: str = "fra6") -> None:
+    def __init__(
+        self, doc: Document, explorer: Explorer, spectrum: str = "fra6", query: dict | None = None
+    ) -> None:
         self.doc = doc
         self.ex = explorer
         vehicle = explorer.vehicle
@@ -295,6 +128,7 @@ class ExplorerApp:
         )
         self.spectrum = spectrum
         self.coherence = "partial"
+        self.ride_view = "index"  # or "ratio": flexible / rigid
         self.v_kmh = DEFAULT_V_KMH
         self.revision = 0
         self._file_results: dict = {}
@@ -304,13 +138,20 @@ class ExplorerApp:
         self._ride_span: dict = {}
         self._sent: dict = {}  # (source, column) -> what the page has
         self._sent_props: dict = {}
-        self._out = _Bundle()
+        self._out = Bundle()
+        self._error_at: Control | None = None  # where the message is (None: the box)
+        self._error_shown = False
         self.result = explorer.evaluate({}, self.point, spectrum)
+        refused = self._start_from(query or {})
         self._last = {"server_ms": 0.0, "cpu_ms": 0.0, "rebuilt": self.result.rebuilt}
         self._build_controls()
         self._build_views()
+        if refused:
+            self.error.text = html.escape(short_message(refused, vehicle.source))
+            self._error_shown = True
+        self._sync_controls()
         self._push_all()
-        self._push_state()
+        self._push_state(error=refused)
         self._flush()
         doc.add_root(self.layout)
         doc.add_root(self.download)  # not drawn; roots so that the page has them
@@ -319,45 +160,51 @@ class ExplorerApp:
         doc.js_on_event("document_ready", self._bundle_js)  # the first design
         doc.title = "railride explore"
 
+    def _start_from(self, query: dict) -> str | None:
+        """Take the state of a shared address (:func:`state_from_query`) where it is valid;
+        the message of what was refused (the rest is taken), or None."""
+        ex = self.ex
+        try:
+            if query.get("spectrum") is not None:
+                trk.by_name(query["spectrum"])  # an unknown name: its message
+                self.spectrum = query["spectrum"]
+            if query.get("coherence") is not None:
+                if query["coherence"] not in trk.COHERENCE_MODELS:
+                    raise ValueError(
+                        f"coherence = {query['coherence']!r}: expected one of "
+                        f"{trk.COHERENCE_MODELS}"
+                    )
+                self.coherence = query["coherence"]
+            if query.get("ride_view") is not None:
+                if query["ride_view"] not in ("index", "ratio"):
+                    raise ValueError(
+                        f"ride_view = {query['ride_view']!r}: expected 'index' or 'ratio'"
+                    )
+                self.ride_view = query["ride_view"]
+            if query.get("point") in ex.points:
+                self.point_name, self.point = query["point"], ex.points[query["point"]]
+            elif query.get("x_m") is not None or query.get("y_m") is not None:
+                x = query.get("x_m", self.point.x_m)
+                y = query.get("y_m", self.point.y_m)
+                self.point_name, self.point = "custom", ex.custom_point(x, y, ex.vehicle)
+            if query.get("v_kmh") is not None:
+                v, speeds = float(query["v_kmh"]), ex.speeds_m_s * KMH_PER_M_S
+                if not speeds.min() * (1 - 1e-12) <= v <= speeds.max() * (1 + 1e-12):
+                    raise ValueError(
+                        f"v_kmh = {query['v_kmh']!r}: expected {speeds.min():g} <= v <= "
+                        f"{speeds.max():g} km/h"
+                    )
+                self.v_kmh = v
+            self.result = ex.evaluate(query.get("overrides", {}), self.point, self.spectrum)
+            self.overrides = dict(self.result.overrides)
+        except (ParameterError, ValueError) as exc:
+            self.result = ex.evaluate({}, self.point, self.spectrum)
+            return f"the address's state was refused: {exc}"
+        return None
+
     # ------------------------------------------------------------------ controls
     def _build_controls(self) -> None:
-        v = self.ex.vehicle
-        self.controls: dict[str, _Control] = {}
-        for key in SLIDER_PARAMETERS:
-            value = getattr(v, key)
-            unit, desc = PARAMETER_SPEC[key][:2]
-            self.controls[key] = _Control(
-                key,
-                f"{key} {desc.split(' per ')[0]}",
-                unit,
-                value,
-                0.0,
-                4 * value,
-                value / 100,
-                self._apply,
-            )
-        for m in sorted(v.modes, key=lambda m: (m.kind, m.order)):
-            key = f"{m.kind}{m.order}"
-            self.controls[f"{key}.f_hz"] = _Control(
-                f"{key}.f_hz",
-                f"{key} frequency",
-                "Hz",
-                m.f_hz,
-                round(0.5 * m.f_hz, 2),
-                round(1.5 * m.f_hz, 2),
-                0.01,
-                self._apply,
-            )
-            self.controls[f"{key}.zeta"] = _Control(
-                f"{key}.zeta",
-                f"{key} damping ratio",
-                "-",
-                m.zeta,
-                0.0,
-                max(0.05, 4 * m.zeta),
-                0.0005,
-                self._apply,
-            )
+        self.controls = design_controls(self.ex.vehicle, SLIDER_PARAMETERS, self._apply)
         self.set_box = TextInput(
             title="any parameter, NAME=VALUE in SI units (as --set)",
             placeholder="e.g. mc=18000 or torsion1.zeta=0.02",
@@ -365,22 +212,33 @@ class ExplorerApp:
             width=350,
         )
         self.set_box.on_change("value", self._on_set)
-        names = list(self.ex.points) + ["custom"]
+        self.error = error_div("error")  # under the NAME=VALUE box; the sliders have their own
+        self._point_controls()
+        self._buttons()
+        self.state = ColumnDataSource({"json": []}, name="state")  # a root, not drawn
+
+    def _point_controls(self) -> None:
+        """The floor point (by name, or x and y), the track and coherence, the PSD's speed."""
+        v = self.ex.vehicle
+        names: list[str | tuple[Any, str]] = [*self.ex.points, "custom"]
         self.point_select = Select(
             title="floor point", value=self.point_name, options=names, name="point", width=110
         )
         self.point_select.on_change("value", self._on_point_name)
-        self.x_control = _Control(
+        self.x_control = Control(
             "x_m", "x from the rear end", "m", self.point.x_m, 0.0, v.L, 0.05, self._apply_point
         )
         half = max(2.0, abs(self.point.y_m) * 1.5)
-        self.y_control = _Control(
+        self.y_control = Control(
             "y_m", "y to the right", "m", self.point.y_m, -half, half, 0.01, self._apply_point
         )
+        if self.point_name in self.ex.points:
+            self.x_control.set_reference(self.point.x_m, f"point {self.point_name}")
+            self.y_control.set_reference(self.point.y_m, f"point {self.point_name}")
         self.spectrum_select = Select(
             title="track spectrum",
             value=self.spectrum,
-            options=list(trk.SPECTRUM_NAMES),
+            options=options(trk.SPECTRUM_NAMES),
             name="spectrum",
             width=120,
         )
@@ -388,14 +246,22 @@ class ExplorerApp:
         self.coherence_select = Select(
             title="rail coherence",
             value=self.coherence,
-            options=list(trk.COHERENCE_MODELS),
+            options=options(trk.COHERENCE_MODELS),
             name="coherence",
             width=120,
         )
         self.coherence_select.on_change("value", self._on_coherence)
+        self.view_select = Select(
+            title="ride plot",
+            value=self.ride_view,
+            options=options([("index", "ride index"), ("ratio", "flexible / rigid")]),
+            name="ride_view",
+            width=130,
+        )
+        self.view_select.on_change("value", self._on_ride_view)
         speeds = self.ex.speeds_m_s * KMH_PER_M_S
         step = float(np.round(np.min(np.diff(speeds)), 9)) if speeds.size > 1 else 1.0
-        self.speed_control = _Control(
+        self.speed_control = Control(
             "v_kmh",
             "speed of the PSD view",
             "km/h",
@@ -406,6 +272,9 @@ class ExplorerApp:
             self._apply_speed,
             live=True,
         )
+
+    def _buttons(self) -> None:
+        """Reset, the exports and the source a download is sent through."""
         self.reset_button = Button(label="reset to the file", name="reset", width=130)
         self.reset_button.on_click(self._on_reset)
         self.export_buttons = {}
@@ -420,172 +289,39 @@ class ExplorerApp:
             self.export_buttons[name] = b
         self.download = ColumnDataSource({"filename": [], "text": [], "n": []}, name="download")
         self.download.js_on_change("data", CustomJS(args={"src": self.download}, code=_DOWNLOAD_JS))
-        self.error = Div(text="", name="error", width=370, height=90, styles={"color": "#b00020"})
-        self.state = ColumnDataSource({"json": []}, name="state")  # a root, not drawn
 
     # ------------------------------------------------------------------ views
     def _build_views(self) -> None:
+        speeds = self.ex.speeds_m_s * KMH_PER_M_S
         unit = DEFINITIONS[PAPER_DEFINITION].unit
-        self.ride = figure(
-            width=760,
-            height=330,
-            title="ride index (EN 12299 Wb r.m.s.) against speed",
-            x_axis_label="speed, km/h",
-            y_axis_label=f"ride index, {unit}",
-            tools="pan,box_zoom,wheel_zoom,reset,save,hover",
-            # ranges set by the server (from the data, moved only when they must): no
-            # automatic range recomputed, and sent back to the server, on every change
-            x_range=(
-                float(self.ex.speeds_m_s.min() * KMH_PER_M_S),
-                float(self.ex.speeds_m_s.max() * KMH_PER_M_S),
-            ),
-            y_range=(0.0, 1.0),
-        )
-        self.psd = figure(
-            width=760,
-            height=330,
-            title="vertical acceleration PSD at the chosen speed",
-            x_axis_label="frequency, Hz",
-            y_axis_label="PSD, (m/s^2)^2/Hz",
-            y_axis_type="log",
-            x_range=(0.0, 30.0),
-            y_range=(1e-8, 1.0),
-            tools="pan,box_zoom,wheel_zoom,reset,save,hover",
-        )
-        self.sources = {}
-        legend = []
-        for scenario, dash, alpha in (("file", "dashed", 0.8), ("current", "solid", 1.0)):
-            for body in BODIES:
-                label = (
-                    f"{'file (the paper’s reading)' if scenario == 'file' else 'current'} {body}"
-                )
-                legend.append(
-                    f'<span style="display:inline-block;width:30px;vertical-align:middle;'
-                    f'border-top:2px {dash} {_COLOURS[body]};opacity:{alpha}"></span> '
-                    f"{html.escape(label)}"
-                )
-                src = ColumnDataSource({"v_kmh": [], "index": []}, name=f"ride_{scenario}_{body}")
-                self.ride.line(
-                    "v_kmh",
-                    "index",
-                    source=src,
-                    color=_COLOURS[body],
-                    line_dash=dash,
-                    line_alpha=alpha,
-                    line_width=2 if scenario == "current" else 1.5,
-                )
-                self.sources[f"ride_{scenario}_{body}"] = src
-                psrc = ColumnDataSource({"f_hz": [], "psd": []}, name=f"psd_{scenario}_{body}")
-                self.psd.line(
-                    "f_hz",
-                    "psd",
-                    source=psrc,
-                    color=_COLOURS[body],
-                    line_dash=dash,
-                    line_alpha=alpha,
-                    line_width=1.5 if scenario == "current" else 1.0,
-                )
-                self.sources[f"psd_{scenario}_{body}"] = psrc
-        # one legend for both plots, in a Div drawn once: bokeh 3.9's Legend is an HTML
-        # element that each repaint re-positions (a stylesheet replaced, a forced layout):
-        # ~10 ms of the page per plot and change
-        self.legend = Div(
-            text=" &nbsp; ".join(legend)
-            + " &nbsp; grey: the PSD view’s speed (top), the modes (bottom)",
-            width=760,
-        )
-        self.speed_span = Span(location=self.v_kmh, dimension="height", line_color="gray")
-        self.ride.add_layout(self.speed_span)
-        # mode lines: not part of the PSD's automatic y range
-        self.mode_lines = ColumnDataSource(
-            {"f_hz": [], "y0": [], "y1": [], "label": []}, name="mode_lines"
-        )
-        self.psd.segment(
-            "f_hz", "y0", "f_hz", "y1", source=self.mode_lines, color="gray", line_alpha=0.5
-        )
-        self.psd.add_layout(
-            LabelSet(
-                x="f_hz",
-                y=5,
-                y_units="screen",
-                text="label",
-                source=self.mode_lines,
-                angle=np.pi / 2,
-                text_font_size="8pt",
-                text_color="gray",
-                x_offset=-2,
-            )
-        )
-        self.modes_source = ColumnDataSource(
-            {"mode": [], "name": [], "f_undamped_hz": [], "f_damped_hz": [], "zeta": []},
-            name="modes",
-        )
-        num = NumberFormatter(format="0.000")
-        self.modes_view = DataTable(
-            source=self.modes_source,
-            columns=[
-                TableColumn(field="mode", title="mode", width=45),
-                TableColumn(field="name", title="name", width=270),
-                TableColumn(
-                    field="f_undamped_hz", title="f undamped, Hz", formatter=num, width=150
-                ),
-                TableColumn(field="f_damped_hz", title="f damped, Hz", formatter=num, width=150),
-                TableColumn(
-                    field="zeta",
-                    title="zeta",
-                    formatter=NumberFormatter(format="0.0000"),
-                    width=125,
-                ),
-            ],
-            width=760,
-            height=300,
-            index_position=None,
-            autosize_mode="none",  # fixed widths: no column measuring on every change
-            name="modes_table",
-        )
-        self.comfort_source = ColumnDataSource(
-            {"design": [], "v_kmh": [], "a_wb": [], "en12299": [], "iso2631": []},
-            name="comfort",
-        )
-        self.comfort = DataTable(
-            source=self.comfort_source,
-            columns=[
-                TableColumn(field="design", title="comfort at", width=120),
-                TableColumn(field="v_kmh", title="km/h", width=55),
-                TableColumn(
-                    field="a_wb",
-                    title="a Wb, m/s^2",
-                    formatter=NumberFormatter(format="0.000"),
-                    width=100,
-                ),
-                TableColumn(field="en12299", title="EN 12299 N_MVZ = 6 a Wb", width=210),
-                TableColumn(field="iso2631", title="ISO 2631-1 a Wk, m/s^2", width=260),
-            ],
-            width=760,
-            height=130,
-            index_position=None,
-            autosize_mode="none",
-            name="comfort_table",
-        )
+        self.ride = V.ride_figure(float(speeds.min()), float(speeds.max()), unit)
+        self.psd = V.psd_figure()
+        self.sources, self.legend = V.curves(self.ride, self.psd)
+        self.speed_span = V.speed_span(self.ride, self.v_kmh)
+        self.mode_lines = V.mode_lines(self.psd)
+        self.modes_source, self.modes_view = V.modes_table()
+        self.comfort_source, self.comfort = V.comfort_table()
         self.bundle = ColumnDataSource({"values": [], "meta": []}, name="bundle")
-        self._bundle_js = CustomJS(
-            args={
-                "bundle": self.bundle,
-                "sources": {
-                    **self.sources,
-                    "modes": self.modes_source,
-                    "mode_lines": self.mode_lines,
-                    "comfort": self.comfort_source,
-                },
-                "ride": self.ride,
-                "psd": self.psd,
-                "span": self.speed_span,
-                "state": self.state,
-                "tables": {"modes": self.modes_view, "comfort": self.comfort},
+        self._bundle_js = V.bundle_callback(
+            self.bundle,
+            {
+                **self.sources,
+                "modes": self.modes_source,
+                "mode_lines": self.mode_lines,
+                "comfort": self.comfort_source,
             },
-            code=_BUNDLE_JS,
+            self.ride,
+            self.ride.yaxis[0],
+            self.psd,
+            self.speed_span,
+            self.state,
+            {"modes": self.modes_view, "comfort": self.comfort},
         )
         self.bundle.js_on_change("data", self._bundle_js)
+        self.layout = self._page()
+
+    def _page(self):
+        """The page: a header, the controls (left) and the views (right)."""
         v = self.ex.vehicle
         header = Div(
             text=f"<b>railride explore</b> &middot; {html.escape(Path(v.source).name)} "
@@ -599,8 +335,10 @@ class ExplorerApp:
             Div(text="<b>car-body modes</b>"),
             *[c.layout for k, c in self.controls.items() if k not in SLIDER_PARAMETERS],
             self.set_box,
+            self.error,
             Div(text="<b>floor point, track, speed</b>"),
             row(self.point_select, self.spectrum_select, self.coherence_select),
+            self.view_select,
             self.x_control.layout,
             self.y_control.layout,
             self.speed_control.layout,
@@ -608,11 +346,11 @@ class ExplorerApp:
             Div(text="export:"),
             row(*list(self.export_buttons.values())[:2]),
             row(*list(self.export_buttons.values())[2:]),
-            self.error,
             width=380,
         )
-        views = column(self.legend, self.ride, self.comfort, self.psd, self.modes_view)
-        self.layout = column(header, row(controls, views))
+        note = Div(text=html.escape(V.COMFORT_NOTE), width=760, styles={"font-size": "85%"})
+        views = column(self.legend, self.ride, self.comfort, note, self.psd, self.modes_view)
+        return column(header, row(controls, views))
 
     # ------------------------------------------------------------------ computing
     def _file_result(self, point: FloorPoint, spectrum: str):
@@ -623,8 +361,9 @@ class ExplorerApp:
             self._file_results[key] = self.ex.evaluate({}, point, spectrum)
         return self._file_results[key]
 
-    def _recompute(self, overrides=None, point=None, spectrum=None) -> bool:
-        """Evaluate a candidate state; commit and show it, or show the error and keep all."""
+    def _recompute(self, overrides=None, point=None, spectrum=None, control=None) -> bool:
+        """Evaluate a candidate state; commit and show it, or show the error (under
+        ``control``, if given) and keep all."""
         t0, c0 = time.perf_counter(), time.process_time()
         overrides = self.overrides if overrides is None else overrides
         point = self.point if point is None else point
@@ -633,11 +372,11 @@ class ExplorerApp:
             result = self.ex.evaluate(overrides, point, spectrum)
             self._file_result(point, spectrum)
         except (ParameterError, ValueError) as exc:
-            self._refuse(str(exc))
+            self._refuse(str(exc), control)
             return False
         self.result, self.overrides = result, dict(result.overrides)
         self.point, self.spectrum = point, spectrum
-        self.error.text = ""
+        self._clear_error()
         self._push_all()
         self._last = {
             "server_ms": 1e3 * (time.perf_counter() - t0),
@@ -647,31 +386,47 @@ class ExplorerApp:
         self._push_state()
         return True
 
-    def _refuse(self, message: str) -> None:
-        self.error.text = html.escape(message)
+    def _refuse(self, message: str, control: Control | None = None) -> None:
+        """Show a refused value's message next to its input (the state keeps it in full)."""
+        self._clear_error()
+        text = html.escape(short_message(message, self.ex.vehicle.source))
+        if control is None:
+            self.error.text = text
+        else:
+            control.show_error(text)
+        self._error_at, self._error_shown = control, True
         self._sync_controls()
         self._push_state(error=message)
 
+    def _clear_error(self) -> None:
+        if not self._error_shown:
+            return
+        if self._error_at is None:
+            self.error.text = ""
+        else:
+            self._error_at.show_error("")
+        self._error_shown = False
+
     # ------------------------------------------------------------------ callbacks
-    @_combined
+    @combined
     def _apply(self, key, raw, control) -> None:
-        if self._recompute(overrides={**self.overrides, key: raw}):
+        if self._recompute(overrides={**self.overrides, key: raw}, control=control):
             control.show(self.overrides[key])  # the other controls are as they were
 
-    @_combined
+    @combined
     def _apply_point(self, key, raw, control) -> None:
         x = raw if key == "x_m" else self.point.x_m
         y = raw if key == "y_m" else self.point.y_m
         try:
             point = self.ex.custom_point(x, y, self.result.vehicle)
         except (ParameterError, ValueError) as exc:
-            self._refuse(str(exc))
+            self._refuse(str(exc), control)
             return
-        if self._recompute(point=point):
+        if self._recompute(point=point, control=control):
             self.point_name = "custom"
         self._sync_controls()
 
-    @_combined
+    @combined
     def _apply_speed(self, key, raw, control) -> None:
         try:
             v = float(raw)
@@ -681,15 +436,16 @@ class ExplorerApp:
         if not speeds.min() * (1 - 1e-12) <= v <= speeds.max() * (1 + 1e-12):
             self._refuse(
                 f"speed = {raw!r}: expected {speeds.min():g} <= v <= {speeds.max():g} km/h "
-                "(the speeds of the ride-index curves)"
+                "(the speeds of the ride-index curves)",
+                control,
             )
             return
         self.v_kmh = v
-        self.error.text = ""
+        self._clear_error()
         self._push_speed()
         self._push_state()
 
-    @_combined
+    @combined
     def _on_set(self, attr, old, new) -> None:
         if not new.strip():
             return
@@ -702,7 +458,7 @@ class ExplorerApp:
             self.set_box.value = ""
         self._sync_controls()
 
-    @_combined
+    @combined
     def _on_point_name(self, attr, old, new) -> None:
         if new == "custom" or new not in self.ex.points:
             self.point_name = "custom"
@@ -711,12 +467,12 @@ class ExplorerApp:
             self.point_name = new
         self._sync_controls()
 
-    @_combined
+    @combined
     def _on_spectrum(self, attr, old, new) -> None:
         self._recompute(spectrum=new)
         self._sync_controls()
 
-    @_combined
+    @combined
     def _on_coherence(self, attr, old, new) -> None:
         t0, c0 = time.perf_counter(), time.process_time()
         if new not in trk.COHERENCE_MODELS:
@@ -731,7 +487,16 @@ class ExplorerApp:
         }
         self._push_state()
 
-    @_combined
+    @combined
+    def _on_ride_view(self, attr, old, new) -> None:
+        if new not in ("index", "ratio"):
+            self._refuse(f"ride plot = {new!r}: expected 'index' or 'ratio'")
+            return
+        self.ride_view = new
+        self._push_all()
+        self._push_state()
+
+    @combined
     def _on_reset(self) -> None:
         self._recompute(overrides={})
         self._sync_controls()
@@ -742,7 +507,7 @@ class ExplorerApp:
 
         return callback
 
-    @_combined
+    @combined
     def _on_export(self, what: str) -> None:
         stem = Path(self.ex.vehicle.source).stem
         res, ref = self.result, self.ex.vehicle
@@ -771,6 +536,10 @@ class ExplorerApp:
                 control.show(getattr(modes[name], field))
             else:
                 control.show(getattr(v, key))
+        named = self.ex.points.get(self.point_name)
+        if named is not None:  # the titles name the chosen point's own position
+            self.x_control.set_reference(named.x_m, f"point {named.name}")
+            self.y_control.set_reference(named.y_m, f"point {named.name}")
         self.x_control.show(self.point.x_m)
         self.y_control.show(self.point.y_m)
         self.speed_control.show(self.v_kmh)
@@ -778,6 +547,7 @@ class ExplorerApp:
             (self.point_select, self.point_name),
             (self.spectrum_select, self.spectrum),
             (self.coherence_select, self.coherence),
+            (self.view_select, self.ride_view),
         ):
             if select.value != value:
                 select.value = value
@@ -808,7 +578,7 @@ class ExplorerApp:
 
     def _flush(self) -> None:
         """Send the pending bundle (one message), if anything changed."""
-        out, self._out = self._out, _Bundle()
+        out, self._out = self._out, Bundle()
         if out:
             self.bundle.data = out.data()
 
@@ -816,36 +586,53 @@ class ExplorerApp:
         file = self._file_result(self.point, self.spectrum)
         v_kmh = self.ex.speeds_m_s * KMH_PER_M_S
         scenarios = [("current", self.result)]
-        if self._shown_changed("ride", (self.point, self.spectrum, self.coherence)):
+        key = (self.point, self.spectrum, self.coherence, self.ride_view)
+        if self._shown_changed("ride", key):
             scenarios.append(("file", file))
         for scenario, res in scenarios:
-            for body in BODIES:
+            for body, curve in self._ride_curves(res).items():
                 name = f"ride_{scenario}_{body}"
-                index = res.index(body, self.coherence)
                 self._send(name, "v_kmh", v_kmh)
-                self._send(name, "index", index)
-                self._ride_span[scenario, body] = (float(np.min(index)), float(np.max(index)))
+                self._send(name, "index", curve)
+                self._ride_span[scenario, body] = (float(np.min(curve)), float(np.max(curve)))
         lo = min(s[0] for s in self._ride_span.values())
         hi = max(s[1] for s in self._ride_span.values())
-        self._send_prop("ride_y", _nice_range(lo, hi, self._sent_props.get("ride_y")))
+        self._send_prop("ride_y", nice_range(lo, hi, self._sent_props.get("ride_y")))
         table = self.result.modes
-        if not table.equals(self._shown.get("modes")):
+        shown = self._shown.get("modes")
+        if shown is None or not table.equals(shown):
             self._shown["modes"] = table
             for c in self.modes_source.data:
                 values = table[c].to_numpy()
-                self._send("modes", c, values if values.dtype.kind in "fiu" else values.tolist())
+                self._send(
+                    "modes", str(c), values if values.dtype.kind in "fiu" else values.tolist()
+                )
             f = table["f_undamped_hz"].to_numpy()
             keep = f < 100.0
             self._send("mode_lines", "f_hz", f[keep])
             self._send("mode_lines", "y0", np.full(keep.sum(), 1e-30))
             self._send("mode_lines", "y1", np.full(keep.sum(), 1e30))
-            self._send("mode_lines", "label", [str(m) for m in table["mode"].to_numpy()[keep]])
+            labels = mode_line_labels(f[keep], table["mode"].to_numpy()[keep], table["name"][keep])
+            self._send("mode_lines", "label", labels)
         self._send_prop("ride_title", self._ride_title())
+        unit = DEFINITIONS[PAPER_DEFINITION].unit
+        label = f"ride index, {unit}" if self.ride_view == "index" else "index / rigid body's index"
+        self._send_prop("ride_ylabel", label)
         self._push_speed()
 
+    def _ride_curves(self, res) -> dict[str, np.ndarray]:
+        """The ride plot's curves per body: the index, or each body's index over the rigid
+        body's (the flexible/rigid ratio; the rigid body's line is then 1)."""
+        index = {body: res.index(body, self.coherence) for body in BODIES}
+        if self.ride_view == "index":
+            return index
+        rigid = index["rigid"]
+        return {body: curve / rigid for body, curve in index.items()}
+
     def _ride_title(self) -> str:
+        what = "ride index" if self.ride_view == "index" else "flexible / rigid ride index"
         return (
-            f"ride index against speed at {self.point.name} "
+            f"{what} against speed at {self.point.name} "
             f"(x = {self.point.x_m:g} m, y = {self.point.y_m:g} m), {self.spectrum}, {self.coherence}"
         )
 
@@ -885,13 +672,13 @@ class ExplorerApp:
         # y range: six decades below the highest peak (the wheelset filter's anti-peaks reach
         # 1e-17 and would flatten the view), on half-decades so that it rarely moves
         top = max(self._psd_top.values())
-        self._send_prop("psd_y", _log_range(top, self._sent_props.get("psd_y")))
+        self._send_prop("psd_y", log_range(top, self._sent_props.get("psd_y")))
         self._send_prop("psd_title", self._psd_title())
         # a table, not a Div: new text in a Div re-lays out the whole page (~40 ms in Chromium)
         columns = dict(zip(self.comfort_source.data, zip(*(rows + self._file_rows))))
         for c, values in columns.items():
             numeric = all(isinstance(x, float) for x in values)
-            self._send("comfort", c, np.array(values) if numeric else list(values))
+            self._send("comfort", str(c), np.array(values) if numeric else list(values))
 
     def _push_state(self, error: str | None = None) -> None:
         self.revision += 1
@@ -900,8 +687,10 @@ class ExplorerApp:
                 "revision": self.revision,
                 "overrides": self.overrides,
                 "point": [self.point.name, self.point.x_m, self.point.y_m],
+                "point_name": self.point_name,
                 "spectrum": self.spectrum,
                 "coherence": self.coherence,
+                "ride_view": self.ride_view,
                 "v_kmh": self.v_kmh,
                 "error": error,
                 "slots": [s.grid.size for s in self.ex.slots],
@@ -927,7 +716,9 @@ def make_application(explorer: Explorer, spectrum: str = "fra6") -> Application:
     """
 
     def start(doc) -> None:
-        ExplorerApp(doc, explorer, spectrum)
+        request = getattr(doc.session_context, "request", None)
+        arguments = getattr(request, "arguments", None) or {}
+        ExplorerApp(doc, explorer, spectrum, state_from_query(arguments))
 
     return Application(FunctionHandler(start))
 

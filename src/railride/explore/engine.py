@@ -23,7 +23,9 @@ from __future__ import annotations
 
 import io
 import math
+import os
 import time
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -60,13 +62,17 @@ __all__ = [
     "BODIES",
     "RESOLUTION_LIMIT",
     "SPEEDS_M_S",
+    "STATE_KEYS",
     "DesignResult",
     "Explorer",
     "curves_table",
+    "mode_line_labels",
     "modes_table",
     "parse_assignment",
     "psd_table",
     "resolution_ratio",
+    "short_message",
+    "state_from_query",
     "to_csv_text",
     "vehicle_table",
 ]
@@ -461,9 +467,7 @@ class Explorer:
         _spectrum(spectrum)  # an unknown name raises before any work
         models = {"flexible": build_model(vehicle), "rigid": build_model(vehicle, 0, 0)}
         table = modes(models["flexible"])  # refuses non-physical eigenvalues and damping
-        row = {"flexible": None, "rigid": None}
-        for body, model in models.items():
-            row[body] = model.body_vector(point.x_m, point.y_m)
+        row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
         dist = tuple(wheelset_distances(vehicle.wheelset_x).tolist())
         slots, rebuilt = self._slots_for(models, spectrum, dist)
         bodies = {}
@@ -529,8 +533,8 @@ def vehicle_table(vehicle: Vehicle, reference: Vehicle | None = None) -> pd.Data
     table = parameter_table(vehicle)
     ref = parameter_table(reference) if reference is not None else None
     sources = []
-    for i, row in table.iterrows():
-        old = None if ref is None else ref.loc[i, "value"]
+    for i, row in zip(table.index, table.to_dict("records")):
+        old = None if ref is None else ref.at[i, "value"]
         if old is None or old == row["value"]:
             sources.append(_unchanged(vehicle))
         else:
@@ -673,3 +677,107 @@ def to_csv_text(frame: pd.DataFrame, float_format: str | None = "%.10g") -> str:
     buf = io.StringIO()
     frame.to_csv(buf, index=False, float_format=float_format, lineterminator="\n")
     return buf.getvalue()
+
+
+def short_message(message: str, source: str | os.PathLike[str]) -> str:
+    """An error message as the page shows it: the vehicle file's folder left out.
+
+    The library's messages name the vehicle's source, an absolute path; on the page, next
+    to the input, the file's name says enough.
+
+    Parameters
+    ----------
+    message : str
+        The library's message.
+    source : str or path-like
+        The vehicle's source (:attr:`railride.parameters.Vehicle.source`), a path possibly
+        followed by words such as "with overrides".
+
+    Returns
+    -------
+    str
+        ``message`` with every occurrence of the source's folder (and its separator) removed.
+    """
+    text = str(source)
+    cut = max(text.rfind("/"), text.rfind(os.sep))
+    if cut <= 0:
+        return message
+    folder = text[: cut + 1]
+    # the folder ends where the file's name begins: "/a/b/car.csv with overrides" -> "/a/b/"
+    return message.replace(folder, "")
+
+
+def mode_line_labels(
+    f_hz: ArrayLike, numbers: Iterable[object], names: Iterable[str], min_gap_hz: float = 0.5
+) -> list[str]:
+    """Labels of the PSD view's mode lines: one per cluster of close modes.
+
+    Modes closer than ``min_gap_hz`` to the previous one (sorted by frequency) share the
+    first one's label, e.g. "4-7: bogie bounce, bogie pitch"; the others get "". Labelled by
+    number only, the four bogie modes near 8 Hz were drawn over each other, unreadable.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        The modes' frequencies, Hz, ascending.
+    numbers : iterable
+        The modes' numbers (the modes table's ``mode``).
+    names : iterable of str
+        The modes' names, e.g. "car-body 1st bending" or "bogie pitch [++]".
+    min_gap_hz : float
+        Modes closer than this, Hz, share a label.
+
+    Returns
+    -------
+    list of str
+        One label per mode.
+    """
+    f = np.asarray(f_hz, dtype=float)
+    numbers, names = list(numbers), [str(n).split(" [")[0] for n in names]
+    labels = [""] * f.size
+    start = 0
+    for i in range(1, f.size + 1):
+        if i < f.size and f[i] - f[i - 1] < min_gap_hz:
+            continue
+        words = list(dict.fromkeys(names[start:i]))
+        first, last = numbers[start], numbers[i - 1]
+        span = f"{first}" if i - start == 1 else f"{first}-{last}"
+        labels[start] = f"{span}: {', '.join(words)}"
+        start = i
+    return labels
+
+
+#: Query keys of a shared state that are not design parameters.
+STATE_KEYS = ("point", "x_m", "y_m", "spectrum", "coherence", "ride_view", "v_kmh")
+
+
+def state_from_query(arguments: Mapping[str, Iterable[bytes | str]]) -> dict:
+    """The explorer's state in a page address's query (a shareable link), not yet checked.
+
+    The page writes its committed state into its address (``?ks=1300000&point=F&...``); a
+    new session opened at that address starts from it. Every key but :data:`STATE_KEYS` is a
+    design parameter, as in :func:`railride.parameters.with_overrides` (checked there, with
+    its messages).
+
+    Parameters
+    ----------
+    arguments : mapping of str to iterable of bytes or str
+        The query's arguments, each key's values in order (Tornado's
+        ``request.arguments``); the last value of a key counts.
+
+    Returns
+    -------
+    dict
+        ``overrides`` (dict of parameter key to its text) and, where given, ``point``,
+        ``x_m``, ``y_m``, ``spectrum``, ``coherence``, ``ride_view``, ``v_kmh`` (texts).
+    """
+    out: dict = {"overrides": {}}
+    for key, values in arguments.items():
+        texts = [v.decode("utf-8", "replace") if isinstance(v, bytes) else str(v) for v in values]
+        if not texts:
+            continue
+        if key in STATE_KEYS:
+            out[key] = texts[-1]
+        else:
+            out["overrides"][key] = texts[-1]
+    return out

@@ -1,0 +1,127 @@
+"""How a callback's changes reach the page: one message, one repaint (:class:`Bundle`).
+
+The page's JavaScript (:data:`BUNDLE_JS`) writes the bundled columns and plot properties into
+the named models without echoing them back to the server.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+
+import numpy as np
+
+BUNDLE_JS = """
+const d = bundle.data;
+if (!d.meta || d.meta.length == 0) { return; }
+const meta = JSON.parse(d.meta[0]);
+const buf = d.values[0];
+const take = (c) => (c.s !== undefined) ? c.s
+    : new Float64Array(buf.buffer, buf.byteOffset + 8 * c.o, c.n);
+for (const [name, cols] of Object.entries(meta.sources)) {
+  const src = sources[name];
+  const old = src.data;
+  const data = Object.assign({}, old);
+  for (const [col, c] of Object.entries(cols)) { data[col] = take(c); }
+  const table = tables[name];
+  const view = (table === undefined) ? null : Bokeh.index.find_one(table);
+  // a table's cells that changed (bokeh 3.9's table view does not redraw on new values of
+  // the same length; redrawing every row re-styles the whole table: ~20 ms a table)
+  let cells = (view == null || view.grid == null) ? null : [];
+  for (const col of Object.keys(cols)) {
+    if (cells === null) { break; }
+    const j = view.grid.getColumns().findIndex((c) => c.field == col);
+    const a = old[col], b = data[col];
+    if (a == null || a.length != b.length || b.length != view.data.getLength()) { cells = null; }
+    else if (j >= 0) {
+      for (let i = 0; i < b.length; i++) { if (a[i] !== b[i]) { cells.push([i, j]); } }
+    }
+  }
+  src.setv({data: data}, {sync: false});
+  if (view != null && view.grid != null) {
+    if (cells === null) { table.view.change.emit(); }
+    else { for (const [i, j] of cells) { view.grid.updateCell(view.data.index.indexOf(i), j); } }
+  }
+}
+const p = meta.props;
+const set = (obj, attrs) => obj.setv(attrs, {sync: false});
+if (p.ride_title !== undefined) { set(ride.title, {text: p.ride_title}); }
+if (p.psd_title !== undefined) { set(psd.title, {text: p.psd_title}); }
+if (p.ride_ylabel !== undefined) { set(ride_yaxis, {axis_label: p.ride_ylabel}); }
+if (p.ride_y !== undefined) { set(ride.y_range, {start: p.ride_y[0], end: p.ride_y[1]}); }
+if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1]}); }
+if (p.span !== undefined) { set(span, {location: p.span}); }
+if (p.state !== undefined) {
+  set(state, {data: {json: [p.state]}});
+  // the committed state in the page's address: a link that reopens the same design
+  const s = JSON.parse(p.state);
+  if (s.error === null) {
+    const q = new URLSearchParams();
+    for (const [k, v] of Object.entries(s.overrides)) { q.set(k, String(v)); }
+    if (s.point_name == 'custom') { q.set('x_m', s.point[1]); q.set('y_m', s.point[2]); }
+    else { q.set('point', s.point[0]); }
+    q.set('spectrum', s.spectrum);
+    q.set('coherence', s.coherence);
+    if (s.ride_view != 'index') { q.set('ride_view', s.ride_view); }
+    q.set('v_kmh', s.v_kmh);
+    history.replaceState(null, '', '?' + q.toString());
+  }
+}
+"""
+
+
+class Bundle:
+    """What one callback changes in the plots and tables, sent to the page as one message.
+
+    Bokeh's server sends every changed property as a message of its own (a header, metadata,
+    content and a frame per array); the page then handles each message as a task of its own,
+    and may repaint between them. A design change touched 11 models: 45 WebSocket frames,
+    about 50 ms of the page's main thread before its repaint (benchmarks/README.md). The
+    bundle carries every changed column packed in one float64 array (strings in its JSON
+    metadata) and the changed plot properties; the page's JavaScript (``BUNDLE_JS``) writes
+    them into the named models without echoing them to the server (``sync: false``). The
+    server's own copies of those models keep their initial (empty) values: what is shown
+    lives in :class:`ExplorerApp` and in the ``bundle`` source.
+    """
+
+    def __init__(self) -> None:
+        self.parts: list[np.ndarray] = []
+        self.n = 0
+        self.sources: dict[str, dict] = {}
+        self.props: dict = {}
+
+    def column(self, source: str, col: str, values) -> None:
+        cols = self.sources.setdefault(source, {})
+        if isinstance(values, np.ndarray):
+            a = np.ascontiguousarray(values, dtype=np.float64).ravel()
+            cols[col] = {"o": self.n, "n": int(a.size)}
+            self.parts.append(a)
+            self.n += a.size
+        else:
+            cols[col] = {"s": list(values)}
+
+    def __bool__(self) -> bool:
+        return bool(self.sources or self.props)
+
+    def data(self) -> dict:
+        values = np.concatenate(self.parts) if self.parts else np.zeros(0)
+        meta = json.dumps({"sources": self.sources, "props": self.props})
+        return {"values": [values], "meta": [meta]}
+
+
+def combined(method):
+    """Run a callback with the document held and the page's plot updates bundled: its changes
+    reach the page in as few messages as possible (one repaint)."""
+
+    @functools.wraps(method)
+    def wrapper(self, *args):
+        self.doc.hold("combine")
+        try:
+            return method(self, *args)
+        finally:
+            try:
+                self._flush()
+            finally:
+                self.doc.unhold()
+
+    return wrapper

@@ -1,0 +1,199 @@
+"""The explorer's plots and tables (Bokeh models), empty: the page fills them from the bundle.
+
+Named models: ``ride_<scenario>_<body>`` and ``psd_<scenario>_<body>`` (the curves' sources),
+``mode_lines``, ``modes`` and ``modes_table``, ``comfort`` and ``comfort_table``.
+"""
+
+from __future__ import annotations
+
+import html
+
+import numpy as np
+from bokeh.models.annotations import LabelSet, Span
+from bokeh.models.callbacks import CustomJS
+from bokeh.models.ranges import Range1d
+from bokeh.models.sources import ColumnDataSource
+from bokeh.models.widgets import DataTable, Div, NumberFormatter, TableColumn
+from bokeh.plotting import figure
+
+from ._bundle import BUNDLE_JS
+from .engine import BODIES
+
+COLOURS = {"flexible": "#1f77b4", "rigid": "#d62728"}
+TOOLS = "pan,box_zoom,wheel_zoom,reset,save,hover"
+#: (scenario, line dash, alpha, width on the ride plot, width on the PSD plot)
+SCENARIOS = (("file", "dashed", 0.8, 1.5, 1.0), ("current", "solid", 1.0, 2.0, 1.5))
+
+
+def ride_figure(v_min_kmh: float, v_max_kmh: float, unit: str):
+    """The ride index against speed (ranges set by the server, from the data: no automatic
+    range recomputed, and sent back to the server, on every change)."""
+    return figure(
+        width=760,
+        height=330,
+        title="ride index (EN 12299 Wb r.m.s.) against speed",
+        x_axis_label="speed, km/h",
+        y_axis_label=f"ride index, {unit}",
+        tools=TOOLS,
+        x_range=Range1d(start=v_min_kmh, end=v_max_kmh),
+        y_range=Range1d(start=0.0, end=1.0),
+    )
+
+
+def psd_figure():
+    """The vertical acceleration PSD at the chosen speed, log scale."""
+    return figure(
+        width=760,
+        height=330,
+        title="vertical acceleration PSD at the chosen speed",
+        x_axis_label="frequency, Hz",
+        y_axis_label="PSD, (m/s^2)^2/Hz",
+        y_axis_type="log",
+        x_range=Range1d(start=0.0, end=30.0),
+        y_range=Range1d(start=1e-8, end=1.0),
+        tools=TOOLS,
+    )
+
+
+def curves(ride, psd) -> tuple[dict[str, ColumnDataSource], Div]:
+    """The file's and the current design's curves on both plots, and their legend.
+
+    The legend is one Div for both plots, drawn once: bokeh 3.9's Legend is an HTML element
+    that each repaint re-positions (a stylesheet replaced, a forced layout), ~10 ms of the
+    page per plot and change.
+    """
+    sources: dict[str, ColumnDataSource] = {}
+    legend = []
+    for scenario, dash, alpha, ride_width, psd_width in SCENARIOS:
+        for body in BODIES:
+            label = f"{'file (the paper’s reading)' if scenario == 'file' else 'current'} {body}"
+            legend.append(
+                f'<span style="display:inline-block;width:30px;vertical-align:middle;'
+                f'border-top:2px {dash} {COLOURS[body]};opacity:{alpha}"></span> '
+                f"{html.escape(label)}"
+            )
+            style = dict(color=COLOURS[body], line_dash=dash, line_alpha=alpha)
+            name = f"ride_{scenario}_{body}"
+            sources[name] = ColumnDataSource({"v_kmh": [], "index": []}, name=name)
+            ride.line("v_kmh", "index", source=sources[name], line_width=ride_width, **style)
+            name = f"psd_{scenario}_{body}"
+            sources[name] = ColumnDataSource({"f_hz": [], "psd": []}, name=name)
+            psd.line("f_hz", "psd", source=sources[name], line_width=psd_width, **style)
+    div = Div(
+        text=" &nbsp; ".join(legend)
+        + " &nbsp; grey: the PSD view’s speed (top), the modes (bottom)",
+        width=760,
+    )
+    return sources, div
+
+
+def speed_span(ride, v_kmh: float) -> Span:
+    """The PSD view's speed, a vertical line on the ride plot."""
+    span = Span(location=v_kmh, dimension="height", line_color="gray")
+    ride.add_layout(span)
+    return span
+
+
+def mode_lines(psd) -> ColumnDataSource:
+    """Vertical lines at the modes' frequencies with their labels (not part of the PSD's
+    automatic y range)."""
+    source = ColumnDataSource({"f_hz": [], "y0": [], "y1": [], "label": []}, name="mode_lines")
+    psd.segment("f_hz", "y0", "f_hz", "y1", source=source, color="gray", line_alpha=0.5)
+    psd.add_layout(
+        LabelSet(
+            x="f_hz",
+            y=5,
+            y_units="screen",
+            text="label",
+            source=source,
+            angle=np.pi / 2,
+            text_font_size="8pt",
+            text_color="gray",
+            x_offset=-2,
+        )
+    )
+    return source
+
+
+def modes_table() -> tuple[ColumnDataSource, DataTable]:
+    """The coupled model's modes (fixed column widths: no column measuring on every change)."""
+    source = ColumnDataSource(
+        {"mode": [], "name": [], "f_undamped_hz": [], "f_damped_hz": [], "zeta": []},
+        name="modes",
+    )
+    num = NumberFormatter(format="0.000")
+    table = DataTable(
+        source=source,
+        columns=[
+            TableColumn(field="mode", title="mode", width=45),
+            TableColumn(field="name", title="name", width=270),
+            TableColumn(field="f_undamped_hz", title="f undamped, Hz", formatter=num, width=150),
+            TableColumn(field="f_damped_hz", title="f damped, Hz", formatter=num, width=150),
+            TableColumn(
+                field="zeta", title="zeta", formatter=NumberFormatter(format="0.0000"), width=125
+            ),
+        ],
+        width=760,
+        height=300,
+        index_position=None,
+        autosize_mode="none",
+        name="modes_table",
+    )
+    return source, table
+
+
+def comfort_table() -> tuple[ColumnDataSource, DataTable]:
+    """Comfort at the PSD view's speed: a table, not a Div (new text in a Div re-lays out the
+    whole page, ~40 ms in Chromium)."""
+    source = ColumnDataSource(
+        {"design": [], "v_kmh": [], "a_wb": [], "en12299": [], "iso2631": []}, name="comfort"
+    )
+    table = DataTable(
+        source=source,
+        columns=[
+            TableColumn(field="design", title="comfort at", width=120),
+            TableColumn(field="v_kmh", title="km/h", width=55),
+            TableColumn(
+                field="a_wb",
+                title="a Wb, m/s^2",
+                formatter=NumberFormatter(format="0.000"),
+                width=100,
+            ),
+            TableColumn(field="en12299", title="EN 12299 N_MVZ = 6 a Wb", width=210),
+            TableColumn(field="iso2631", title="ISO 2631-1 a Wk, m/s^2", width=260),
+        ],
+        width=760,
+        height=130,
+        index_position=None,
+        autosize_mode="none",
+        name="comfort_table",
+    )
+    return source, table
+
+
+#: Under the comfort table: what its words rate.
+COMFORT_NOTE = (
+    "The comfort words rate the car on the chosen track spectrum. The default, fra6, is the "
+    "paper's track: FRA class 6, whose spectrum describes track for up to 110 mph (177 km/h); "
+    "at 300 km/h it gives a high-speed car far more vibration than a high-speed line would, "
+    "so “very uncomfortable” there describes that track assumption, not the car."
+)
+
+
+def bundle_callback(
+    bundle, sources: dict, ride, ride_yaxis, psd, span, state, tables: dict
+) -> CustomJS:
+    """The page's side of the bundle (:data:`railride.explore._bundle.BUNDLE_JS`)."""
+    return CustomJS(
+        args={
+            "bundle": bundle,
+            "sources": sources,
+            "ride": ride,
+            "ride_yaxis": ride_yaxis,
+            "psd": psd,
+            "span": span,
+            "state": state,
+            "tables": tables,
+        },
+        code=BUNDLE_JS,
+    )
