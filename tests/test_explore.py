@@ -342,6 +342,46 @@ def test_the_address_reopens_the_same_design(page, vehicle, points):
         other.close()
 
 
+def test_a_pinned_design_is_compared_with_the_current_one(page, vehicle, points):
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?point=F&coherence=uncorrelated")
+        other.wait_for_function(JS_READY)
+        rev = state(other)["revision"]
+        element(other, "pin", "button_el").click()  # the file's design
+        wait_state(other, f"s.revision > {rev} && s.pinned !== null")
+        box = element(other, "text_ks", "input_el")
+        box.fill("1300000")
+        box.press("Enter")
+        s = wait_state(other, "s.overrides.ks == 1300000")
+        assert s["pinned"] == {}
+        pinned = reference(vehicle, points["F"], "uncorrelated")
+        current = reference(with_overrides(vehicle, {"ks": 1.3e6}), points["F"], "uncorrelated")
+        assert rel_err(column(other, "ride_pinned_flexible", "index"), pinned) < RTOL
+        assert rel_err(column(other, "ride_current_flexible", "index"), current) < RTOL
+        data = js(
+            other,
+            "const d = model('compare').data; return [Array.from(d.what), "
+            "Array.from(d.pinned), Array.from(d.current), Array.from(d.change)];",
+        )
+        rows = {w: (a, b, c) for w, a, b, c in zip(*data)}
+        a, b, change = rows["ks"]
+        assert (a, b) == (vehicle.ks, 1.3e6)
+        assert change == pytest.approx(100.0 * (1.3e6 / vehicle.ks - 1.0), rel=1e-12)
+        assert {w for w in rows if w.startswith("ride index")} == {
+            "ride index flexible at 298.8 km/h",
+            "ride index rigid at 298.8 km/h",
+        }
+        rev = state(other)["revision"]
+        element(other, "unpin", "button_el").click()
+        wait_state(other, f"s.revision > {rev} && s.pinned === null")
+        assert column(other, "ride_pinned_flexible", "index").size == 0
+        assert js(other, "return model('compare').data.what.length;") == 0
+    finally:
+        other.close()
+
+
 def test_typed_value_then_export_and_screenshot(page, tmp_path, vehicle, points):
     rev = state(page)["revision"]
     box = element(page, "text_bending1.f_hz", "input_el")

@@ -79,6 +79,21 @@ def curves(ride, psd) -> tuple[dict[str, ColumnDataSource], Div]:
             name = f"psd_{scenario}_{body}"
             sources[name] = ColumnDataSource({"f_hz": [], "psd": []}, name=name)
             psd.line("f_hz", "psd", source=sources[name], line_width=psd_width, **style)
+    for body in BODIES:  # a pinned design, for comparison: the ride plot only
+        name = f"ride_pinned_{body}"
+        sources[name] = ColumnDataSource({"v_kmh": [], "index": []}, name=name)
+        ride.line(
+            "v_kmh",
+            "index",
+            source=sources[name],
+            color=COLOURS[body],
+            line_dash="dotted",
+            line_width=2.0,
+        )
+    legend.append(
+        '<span style="display:inline-block;width:30px;vertical-align:middle;'
+        'border-top:2px dotted #555"></span> pinned'
+    )
     div = Div(
         text=" &nbsp; ".join(legend)
         + " &nbsp; grey: the PSD view’s speed (top), the modes (bottom)",
@@ -167,6 +182,35 @@ def comfort_table() -> tuple[ColumnDataSource, DataTable]:
         index_position=None,
         autosize_mode="none",
         name="comfort_table",
+    )
+    return source, table
+
+
+def compare_table() -> tuple[ColumnDataSource, DataTable]:
+    """The pinned design against the current one: the parameters that differ and the ride
+    index at the PSD view's speed."""
+    source = ColumnDataSource(
+        {"what": [], "pinned": [], "current": [], "change": []}, name="compare"
+    )
+    num = NumberFormatter(format="0.0000a")
+    table = DataTable(
+        source=source,
+        columns=[
+            TableColumn(field="what", title="pinned against current", width=330),
+            TableColumn(field="pinned", title="pinned", formatter=num, width=140),
+            TableColumn(field="current", title="current", formatter=num, width=140),
+            TableColumn(
+                field="change",
+                title="change, %",
+                formatter=NumberFormatter(format="+0.00"),
+                width=130,
+            ),
+        ],
+        width=760,
+        height=150,
+        index_position=None,
+        autosize_mode="none",
+        name="compare_table",
     )
     return source, table
 

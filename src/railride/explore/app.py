@@ -11,7 +11,9 @@ Named Bokeh models (for scripts and browser tests, ``Bokeh.documents[0].get_mode
 ``ride_<scenario>_<body>`` and ``psd_<scenario>_<body>`` (ColumnDataSources, scenario
 ``file`` or ``current``, body ``flexible`` or ``rigid``), ``slider_<key>`` / ``text_<key>``
 for each control (key as in ``with_overrides``, or ``x_m``, ``y_m``, ``v_kmh``), ``point``,
-``spectrum``, ``coherence`` (Selects), ``set`` (free ``NAME=VALUE`` box),
+``spectrum``, ``coherence``, ``ride_view`` (Selects; ``ride_view`` "index" or "ratio", the
+flexible/rigid view), ``pin``/``unpin`` (Buttons; the pinned design's curves
+``ride_pinned_<body>``, the comparison's source ``compare`` and table ``compare_table``), ``set`` (free ``NAME=VALUE`` box),
 ``comfort`` (the comfort table's source; the tables ``comfort_table``, ``modes_table``), ``error`` (a Div
 under the ``set`` box; a slider's refused value shows under it, in ``error_<key>``), ``state`` (a source whose
 ``json`` column holds the committed state: revision, overrides, point, error, timings),
@@ -66,6 +68,7 @@ from .engine import (
     curves_table,
     mode_line_labels,
     modes_table,
+    parameter_value,
     parse_assignment,
     psd_table,
     short_message,
@@ -129,6 +132,7 @@ class ExplorerApp:
         self.spectrum = spectrum
         self.coherence = "partial"
         self.ride_view = "index"  # or "ratio": flexible / rigid
+        self.pinned: dict | None = None  # the overrides of a pinned design
         self.v_kmh = DEFAULT_V_KMH
         self.revision = 0
         self._file_results: dict = {}
@@ -277,6 +281,10 @@ class ExplorerApp:
         """Reset, the exports and the source a download is sent through."""
         self.reset_button = Button(label="reset to the file", name="reset", width=130)
         self.reset_button.on_click(self._on_reset)
+        self.pin_button = Button(label="pin this design", name="pin", width=120)
+        self.pin_button.on_click(self._on_pin)
+        self.unpin_button = Button(label="unpin", name="unpin", width=70)
+        self.unpin_button.on_click(self._on_unpin)
         self.export_buttons = {}
         for name, label in (
             ("export_vehicle", "vehicle CSV"),
@@ -301,6 +309,7 @@ class ExplorerApp:
         self.mode_lines = V.mode_lines(self.psd)
         self.modes_source, self.modes_view = V.modes_table()
         self.comfort_source, self.comfort = V.comfort_table()
+        self.compare_source, self.compare = V.compare_table()
         self.bundle = ColumnDataSource({"values": [], "meta": []}, name="bundle")
         self._bundle_js = V.bundle_callback(
             self.bundle,
@@ -309,13 +318,14 @@ class ExplorerApp:
                 "modes": self.modes_source,
                 "mode_lines": self.mode_lines,
                 "comfort": self.comfort_source,
+                "compare": self.compare_source,
             },
             self.ride,
             self.ride.yaxis[0],
             self.psd,
             self.speed_span,
             self.state,
-            {"modes": self.modes_view, "comfort": self.comfort},
+            {"modes": self.modes_view, "comfort": self.comfort, "compare": self.compare},
         )
         self.bundle.js_on_change("data", self._bundle_js)
         self.layout = self._page()
@@ -342,14 +352,16 @@ class ExplorerApp:
             self.x_control.layout,
             self.y_control.layout,
             self.speed_control.layout,
-            row(self.reset_button),
+            row(self.reset_button, self.pin_button, self.unpin_button),
             Div(text="export:"),
             row(*list(self.export_buttons.values())[:2]),
             row(*list(self.export_buttons.values())[2:]),
             width=380,
         )
         note = Div(text=html.escape(V.COMFORT_NOTE), width=760, styles={"font-size": "85%"})
-        views = column(self.legend, self.ride, self.comfort, note, self.psd, self.modes_view)
+        views = column(
+            self.legend, self.ride, self.comfort, note, self.compare, self.psd, self.modes_view
+        )
         return column(header, row(controls, views))
 
     # ------------------------------------------------------------------ computing
@@ -497,6 +509,58 @@ class ExplorerApp:
         self._push_state()
 
     @combined
+    def _on_pin(self) -> None:
+        self.pinned = dict(self.overrides)
+        self._push_all()
+        self._push_state()
+
+    @combined
+    def _on_unpin(self) -> None:
+        self.pinned = None
+        self._push_all()
+        self._push_state()
+
+    def _pinned_result(self):
+        """The pinned design at the current point and spectrum (None: nothing pinned)."""
+        if self.pinned is None:
+            return None
+        key = (tuple(sorted(self.pinned.items())), self.point, self.spectrum)
+        if self._shown.get("pinned_key") != key:
+            self._shown["pinned_key"] = key
+            self._shown["pinned"] = self.ex.evaluate(self.pinned, self.point, self.spectrum)
+        return self._shown["pinned"]
+
+    def _push_pinned(self, v_kmh: np.ndarray) -> None:
+        pinned = self._pinned_result()
+        curves = self._ride_curves(pinned) if pinned is not None else {}
+        for body in BODIES:
+            name = f"ride_pinned_{body}"
+            curve = curves.get(body, np.zeros(0))
+            self._send(name, "v_kmh", v_kmh if curve.size else np.zeros(0))
+            self._send(name, "index", curve)
+            if curve.size:
+                self._ride_span["pinned", body] = (float(np.min(curve)), float(np.max(curve)))
+            else:
+                self._ride_span.pop(("pinned", body), None)
+
+    def _compare_rows(self, v: float) -> list[tuple]:
+        """(what, pinned, current, change %) of the parameters that differ and of the ride
+        index at the PSD view's speed, per body."""
+        pinned = self._pinned_result()
+        if pinned is None:
+            return []
+        rows = []
+        for key in sorted(set(self.pinned or {}) | set(self.overrides)):
+            a, b = parameter_value(pinned.vehicle, key), parameter_value(self.result.vehicle, key)
+            if a != b:
+                rows.append((key, a, b))
+        for body in BODIES:
+            a = pinned.comfort(body, v, self.coherence)["a_wb"]
+            b = self.result.comfort(body, v, self.coherence)["a_wb"]
+            rows.append((f"ride index {body} at {self.v_kmh:g} km/h", a, b))
+        return [(w, a, b, 100.0 * (b / a - 1.0) if a else float("nan")) for w, a, b in rows]
+
+    @combined
     def _on_reset(self) -> None:
         self._recompute(overrides={})
         self._sync_controls()
@@ -595,6 +659,7 @@ class ExplorerApp:
                 self._send(name, "v_kmh", v_kmh)
                 self._send(name, "index", curve)
                 self._ride_span[scenario, body] = (float(np.min(curve)), float(np.max(curve)))
+        self._push_pinned(v_kmh)
         lo = min(s[0] for s in self._ride_span.values())
         hi = max(s[1] for s in self._ride_span.values())
         self._send_prop("ride_y", nice_range(lo, hi, self._sent_props.get("ride_y")))
@@ -679,6 +744,10 @@ class ExplorerApp:
         for c, values in columns.items():
             numeric = all(isinstance(x, float) for x in values)
             self._send("comfort", str(c), np.array(values) if numeric else list(values))
+        compare = self._compare_rows(v)
+        for j, c in enumerate(self.compare_source.data):
+            col = [r[j] for r in compare]
+            self._send("compare", str(c), col if j == 0 else np.array(col, dtype=float))
 
     def _push_state(self, error: str | None = None) -> None:
         self.revision += 1
@@ -691,6 +760,7 @@ class ExplorerApp:
                 "spectrum": self.spectrum,
                 "coherence": self.coherence,
                 "ride_view": self.ride_view,
+                "pinned": self.pinned,
                 "v_kmh": self.v_kmh,
                 "error": error,
                 "slots": [s.grid.size for s in self.ex.slots],

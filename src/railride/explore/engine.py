@@ -68,6 +68,7 @@ __all__ = [
     "curves_table",
     "mode_line_labels",
     "modes_table",
+    "parameter_value",
     "parse_assignment",
     "psd_table",
     "resolution_ratio",
@@ -781,3 +782,33 @@ def state_from_query(arguments: Mapping[str, Iterable[bytes | str]]) -> dict:
         else:
             out["overrides"][key] = texts[-1]
     return out
+
+
+def parameter_value(vehicle: Vehicle, key: str) -> float:
+    """A design's value of a parameter key, as :func:`railride.parameters.with_overrides` names it.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The design.
+    key : str
+        A symbol of :data:`railride.parameters.PARAMETER_SPEC` (value in its SI unit) or
+        ``"<kind><order>.f_hz|zeta"`` for a flexible mode (Hz, or the damping ratio).
+
+    Returns
+    -------
+    float
+        The value.
+
+    Raises
+    ------
+    KeyError
+        For a key the design does not have.
+    """
+    name, _, fld = key.partition(".")
+    if not fld:
+        return float(getattr(vehicle, key))
+    for m in vehicle.modes:
+        if f"{m.kind}{m.order}" == name:
+            return float(getattr(m, fld))
+    raise KeyError(f"parameter {key!r}: the design has no mode {name!r}")
