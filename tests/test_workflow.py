@@ -28,7 +28,9 @@ ride:
 """
 
 
-def _snakemake(tree: Path, *args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+# A guard against a hung run, not a timing: the reduced run takes about a minute on a quiet
+# machine and over two on the shared one at load 7 (120 s stopped it there).
+def _snakemake(tree: Path, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:
     cmd = [
         sys.executable,
         "-m",
