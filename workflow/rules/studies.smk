@@ -197,7 +197,7 @@ if SENSITIVITY_SHEET:
     rule sensitivity_shard:
         """One shard of the sensitivity design, evaluated (the part an executor spreads)."""
         input:
-            **VEHICLE_INPUTS,
+            **{**VEHICLE_INPUTS, **dict(SENSITIVITY.files)},
             sheet=SENSITIVITY_SHEET,
             design=rules.sensitivity_design.output.design,
             study_lib=STUDY_LIB,

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from bokeh.layouts import column, row
 from bokeh.models.widgets import Div, Slider, TextInput
+
+from ..parameters import Vehicle
+from .engine import design_controls
 
 #: Style of a refused value's message.
 ERROR_STYLE: dict[str, str | None] = {"color": "#b00020"}
@@ -121,32 +125,24 @@ class Control:
         self.apply(self.key, new.strip(), self)
 
 
-def design_controls(vehicle, slider_parameters, apply) -> dict[str, Control]:
-    """A control per suspension parameter with a slider (0 to 4x the file's value, 1 % steps)
-    and per flexible mode's frequency (0.5-1.5x) and damping ratio (0 to 4x, at least 0.05);
-    keys as in :func:`railride.parameters.with_overrides`."""
-    from ..parameters import PARAMETER_SPEC
+def make_controls(vehicle: Vehicle, apply: Callable) -> dict[str, Control]:
+    """A control per slider of :func:`railride.explore.engine.design_controls` (suspension,
+    each flexible mode of the analytic model or of a tabulated set, each equipment body's
+    mounts); keys as in :func:`railride.parameters.with_overrides`.
 
-    controls: dict[str, Control] = {}
-    for key in slider_parameters:
-        value = getattr(vehicle, key)
-        unit, desc = PARAMETER_SPEC[key][:2]
-        title = f"{key} {desc.split(' per ')[0]}"
-        controls[key] = Control(key, title, unit, value, 0.0, 4 * value, value / 100, apply)
-    for m in sorted(vehicle.modes, key=lambda m: (m.kind, m.order)):
-        key = f"{m.kind}{m.order}"
-        lo, hi = round(0.5 * m.f_hz, 2), round(1.5 * m.f_hz, 2)
-        controls[f"{key}.f_hz"] = Control(
-            f"{key}.f_hz", f"{key} frequency", "Hz", m.f_hz, lo, hi, 0.01, apply
-        )
-        controls[f"{key}.zeta"] = Control(
-            f"{key}.zeta",
-            f"{key} damping ratio",
-            "-",
-            m.zeta,
-            0.0,
-            max(0.05, 4 * m.zeta),
-            0.0005,
-            apply,
-        )
-    return controls
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The file's design (the sliders' ranges follow its values).
+    apply : callable
+        ``apply(key, value, control)``, called on a change.
+
+    Returns
+    -------
+    dict of str to Control
+        In the order of ``design_controls``.
+    """
+    return {
+        key: Control(key, title, unit, value, start, end, step, apply)
+        for key, title, unit, value, start, end, step in design_controls(vehicle)
+    }

@@ -61,11 +61,13 @@ from ..ride import DEFINITIONS, PAPER_DEFINITION
 from ..units import KMH_PER_M_S
 from . import _views as V
 from ._bundle import Bundle, combined
-from ._controls import Control, design_controls, error_div, log_range, nice_range, options
+from ._controls import Control, error_div, log_range, make_controls, nice_range, options
 from .engine import (
     BODIES,
+    SLIDER_PARAMETERS,
     Explorer,
     curves_table,
+    design_value,
     mode_line_labels,
     modes_table,
     parameter_value,
@@ -78,9 +80,6 @@ from .engine import (
 )
 
 __all__ = ["ExplorerApp", "make_application", "serve"]
-
-#: Vehicle parameters with a slider (more with the free ``NAME=VALUE`` box).
-SLIDER_PARAMETERS = ("ks", "cs", "kp", "cp")
 
 #: Default speed of the PSD view, km/h (the paper's 298.8 km/h = 83 m/s, on the speed grid).
 DEFAULT_V_KMH = 298.8
@@ -208,7 +207,7 @@ class ExplorerApp:
 
     # ------------------------------------------------------------------ controls
     def _build_controls(self) -> None:
-        self.controls = design_controls(self.ex.vehicle, SLIDER_PARAMETERS, self._apply)
+        self.controls = make_controls(self.ex.vehicle, self._apply)
         self.set_box = TextInput(
             title="any parameter, NAME=VALUE in SI units (as --set)",
             placeholder="e.g. mc=18000 or torsion1.zeta=0.02",
@@ -593,13 +592,8 @@ class ExplorerApp:
     def _sync_controls(self) -> None:
         """Show the committed state in every control (a refused value is taken back)."""
         v = self.result.vehicle
-        modes = {f"{m.kind}{m.order}": m for m in v.modes}
         for key, control in self.controls.items():
-            if "." in key:
-                name, field = key.split(".")
-                control.show(getattr(modes[name], field))
-            else:
-                control.show(getattr(v, key))
+            control.show(design_value(v, key))
         named = self.ex.points.get(self.point_name)
         if named is not None:  # the titles name the chosen point's own position
             self.x_control.set_reference(named.x_m, f"point {named.name}")

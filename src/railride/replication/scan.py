@@ -3,9 +3,9 @@
 :func:`scan` evaluates every claim of ``data/targets/claims.csv`` in every reading of
 :func:`railride.replication.readings.all_readings` through a :class:`ReadingContext` per
 reading on one shared :class:`railride.replication.bank.Bank`. :func:`scores` counts the
-claims each reading passes, :func:`choose_default` picks the default reading by the rule
-written in docs/errata.md before the scan was first run, :func:`verdict_classes` classes each
-claim over all readings, :func:`y_scan` scans the side-wall y continuously.
+claims each reading passes and :func:`choose_default` picks the default reading inside the
+identified set (both from :mod:`railride.replication.selection`), :func:`verdict_classes`
+classes each claim over all readings, :func:`y_scan` scans the side-wall y continuously.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from .. import track as trk
 from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
 from .claims import judge, load_claims, paper_values
-from .context import ClaimContext
+from .context import V_PSD, ClaimContext
 from .measures import METHODS
 from .readings import (
     DEFAULT_READING,
@@ -35,12 +35,15 @@ from .readings import (
     reading_points,
     reading_spectrum,
 )
+from .selection import choose_default, identified_set, scores
 
 __all__ = [
     "ReadingContext",
     "choose_default",
+    "identified_set",
     "read_scan",
     "scan",
+    "scores",
     "verdict_classes",
     "y_scan",
 ]
@@ -149,20 +152,40 @@ class ReadingContext(ClaimContext):
         return k
 
     def _point_arrays(self, body: str):
-        xi = [self.bank.x_index(p.x_m) for p in self._points.values()]
-        y = np.array([0.0 if body == "rigid_no_roll" else p.y_m for p in self._points.values()])
-        return list(self._points), xi, y
+        # names, x indices and y of the points, once per points (set_side_wall_y resets them)
+        key = ("points", body == "rigid_no_roll")
+        if key not in self._cache:
+            xi = [self.bank.x_index(p.x_m) for p in self._points.values()]
+            y = np.array([0.0 if body == "rigid_no_roll" else p.y_m for p in self._points.values()])
+            self._cache[key] = (list(self._points), xi, y)
+        return self._cache[key]
 
     def sweep(self, body: str, coherence: str = "partial") -> dict[str, np.ndarray]:
         self.touched.add("sweep")
         key = ("sweep", body)
         if key not in self._cache:  # every coherence model at once
             src = "rigid" if body == "rigid_no_roll" else body
-            comps = self.bank.sweeps(self._vehicle, src)
             names, xi, y = self._point_arrays(body)
-            c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
-            mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
-            q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
+            # the y-free part, shared by every reading and side-wall y with the same model,
+            # speeds, points' x, weighting and spectrum scaling
+            qkey = (
+                "q",
+                id(self._vehicle),
+                src,
+                self._weight,
+                self._iv.tobytes(),
+                tuple(xi),
+                self._shape,
+                self._av,
+                self._ac,
+            )
+            q = self.bank._cache.get(qkey)
+            if q is None:
+                comps = self.bank.sweeps(self._vehicle, src)
+                c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
+                mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
+                q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
+                self.bank._cache[qkey] = q
             ms = self._transform(
                 q[:, :, 0] + 2.0 * y[:, None] * q[:, :, 1] + (y * y)[:, None] * q[:, :, 2]
             )
@@ -176,7 +199,7 @@ class ReadingContext(ClaimContext):
         self,
         body: str,
         coherence: str = "partial",
-        v_m_s: float = 300 / 3.6,
+        v_m_s: float = V_PSD,
         quantity: str = "vertical",
     ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         self.touched.add("psd")
@@ -357,61 +380,6 @@ def read_scan(path: str | Path) -> pd.DataFrame:
     return pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
 
 
-def scores(scan_frame: pd.DataFrame) -> pd.DataFrame:
-    """Per reading: independent claims passed, identification claims passed, the largest
-    relative error of the identification claims, and the factor levels; ranked."""
-    g = scan_frame.groupby("reading")
-    ind = scan_frame[scan_frame.role == "check"].groupby("reading")["pass"].sum()
-    ide = scan_frame[scan_frame.role == "identification"].groupby("reading")
-    out = g[list(FACTORS)].first()
-    out["independent"] = ind.reindex(out.index).fillna(0).astype(int)
-    out["identification"] = ide["pass"].sum().reindex(out.index).fillna(0).astype(int)
-    out["identification_error"] = ide["error"].max().reindex(out.index)
-    out["departures"] = [
-        Reading([row[f] for f in FACTORS]).departures() for _, row in out.iterrows()
-    ]
-    out = out.sort_values(
-        ["independent", "departures", "reading"], ascending=[False, True, True], kind="stable"
-    )
-    out.insert(0, "rank", np.arange(1, len(out) + 1))
-    return out.reset_index()
-
-
-def choose_default(scan_frame: pd.DataFrame) -> tuple[Reading, dict]:
-    """The default reading by the rule of docs/errata.md (written before the first scan).
-
-    1. the most independent claims (``role = check``) passed;
-    2. among those, the fewest factors away from their preferred (first) level;
-    3. then the first in the order of :data:`LEVELS` (the full factorial's order).
-
-    The identification claims do not enter.
-
-    Parameters
-    ----------
-    scan_frame : DataFrame
-        A :func:`scan`.
-
-    Returns
-    -------
-    (Reading, dict)
-        The reading and the tie counts (``independent``, ``tied_on_independent``,
-        ``tied_after_departures``, ``readings``).
-    """
-    sc = scores(scan_frame)
-    best = int(sc["independent"].max())
-    top = sc[sc["independent"] == best]
-    closest = top[top["departures"] == top["departures"].min()]
-    row = closest.iloc[0]
-    reading = Reading([row[f] for f in FACTORS])
-    info = {
-        "independent": best,
-        "tied_on_independent": len(top),
-        "tied_after_departures": len(closest),
-        "readings": len(sc),
-    }
-    return reading, info
-
-
 def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
     """Per claim: ``robust``, ``reading-dependent`` or ``irreconcilable`` over the readings.
 
@@ -462,7 +430,11 @@ def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def y_scan(
-    bank: Bank, reading: Reading, claims: pd.DataFrame, y_values_m: Sequence[float]
+    bank: Bank,
+    reading: Reading,
+    claims: pd.DataFrame,
+    y_values_m: Sequence[float],
+    deps: dict[str, tuple[str, ...]] | None = None,
 ) -> pd.DataFrame:
     """Every claim at one reading with the side-wall points at each of ``y_values_m``.
 
@@ -476,6 +448,10 @@ def y_scan(
         The claims table.
     y_values_m : sequence of float
         Side-wall |y| values, m (instead of the reading's y level).
+    deps : dict of str to tuple of str, optional
+        Per claim, the factors its value depends on (the level scan's memo): a claim that
+        does not depend on ``y_side_m`` (it reads no side-wall point) is computed once and its
+        row repeated at every y.
 
     Returns
     -------
@@ -484,38 +460,64 @@ def y_scan(
     """
     role = dict(zip(claims["id"], claims["role"]))
     items = _claim_list(claims)
+    free = {cid for cid, *_ in items if deps is not None and "y_side_m" not in deps.get(cid, ())}
+    once: dict[str, dict] = {}
+    if free:
+        ctx = ReadingContext(bank, reading)
+        for row in evaluate_reading(
+            bank, reading, [it for it in items if it[0] in free], None, ctx
+        ):
+            once[row["id"]] = row
+    moving = [it for it in items if it[0] not in free]
     recs = []
     for y in y_values_m:
         ctx = ReadingContext(bank, reading)
         ctx.set_side_wall_y(float(y))
-        for row in evaluate_reading(bank, reading, items, None, ctx):
-            recs.append({"y_m": float(y), "role": role[row["id"]], **row})
+        rows = {r["id"]: r for r in evaluate_reading(bank, reading, moving, None, ctx)}
+        for cid, *_ in items:
+            row = once[cid] if cid in free else rows[cid]
+            recs.append({"y_m": float(y), "role": role[cid], **row})
     return pd.DataFrame(recs)[["y_m", "id", "role", "value", "pass", "error"]]
 
 
 def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
-    """The data of the scan figure: one row per (claim, reading) with the reading's rank
-    (:func:`scores`) and the claim's position in the table: ``id, role, claim_order, reading,
-    rank, pass``."""
-    sc = scores(scan_frame)[["reading", "rank"]]
+    """The data of the scan figure: one row per (claim, reading) with the reading's rank by
+    independent claims passed (:func:`scores`), whether it is in the identified set, its
+    column in the figure (the identified set first in the rule's order, so column 1 is the
+    default, then the other readings by rank) and the claim's position in the table:
+    ``id, role, claim_order, reading, rank, identified, column, pass``."""
+    sc = scores(scan_frame)
+    first = identified_set(sc)["reading"].tolist()
+    rest = sc.loc[~sc["identified"], "reading"].tolist()  # already in rank order
+    column = {r: k + 1 for k, r in enumerate(first + rest)}
+    sc = sc[["reading", "rank", "identified"]].assign(column=sc["reading"].map(column))
     order = {cid: k for k, cid in enumerate(dict.fromkeys(scan_frame["id"]))}
     out = scan_frame[["id", "role", "reading", "pass"]].merge(sc, on="reading")
     out.insert(2, "claim_order", out["id"].map(order))
-    return out.sort_values(["claim_order", "rank"]).reset_index(drop=True)
+    out = out[["id", "role", "claim_order", "reading", "rank", "identified", "column", "pass"]]
+    return out.sort_values(["claim_order", "column"]).reset_index(drop=True)
 
 
-def check_against_table(scan_frame: pd.DataFrame, claims: pd.DataFrame) -> list[str]:
+def check_against_table(
+    scan_frame: pd.DataFrame, claims: pd.DataFrame, classes: pd.DataFrame | None = None
+) -> list[str]:
     """Disagreements between the scan and what the repository states: the default reading
-    (:data:`DEFAULT_READING`), the claims' ``verdict`` class and their ``expected`` outcome at
-    the default reading. Empty when everything agrees."""
+    (:data:`DEFAULT_READING`), the claims' ``verdict`` class (over the declared ranges when
+    ``classes``, :func:`railride.replication.regions.classify`, is given; else over the levels)
+    and their ``expected`` outcome at the default reading. Empty when everything agrees."""
     problems = []
-    chosen, _ = choose_default(scan_frame)
-    if chosen != DEFAULT_READING:
+    chosen, info = choose_default(scan_frame)
+    if chosen is None:
+        problems.append(
+            f"the identified set is empty: no reading of {info['readings']} reproduces every "
+            "identification claim, so there is no default reading"
+        )
+    elif chosen != DEFAULT_READING:
         problems.append(
             f"the rule chooses {chosen.label()}, railride.replication.readings.DEFAULT_READING is "
             f"{DEFAULT_READING.label()}"
         )
-    vc = verdict_classes(scan_frame).set_index("id")
+    vc = (verdict_classes(scan_frame) if classes is None else classes).set_index("id")
     k = all_readings().index(DEFAULT_READING) if DEFAULT_READING in all_readings() else None
     at = scan_frame[scan_frame["reading"] == k].set_index("id") if k is not None else None
     for _, row in claims.iterrows():
