@@ -41,20 +41,27 @@ from railride.explore.engine import (
 from railride.explore.testing import JS_MODEL, JS_READY, ExplorerServer, find_chromium
 from railride.frf import PoleResidue
 from railride.model import build_model
-from railride.parameters import ParameterError, load_vehicle, with_overrides
-from railride.ride import ride_grid, ride_sweep
+from railride.parameters import FloorPoint, ParameterError, load_vehicle, with_overrides
+from railride.ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_sweep
+from railride.units import KMH_PER_M_S
 
 ROOT = Path(__file__).resolve().parents[1]
 VEHICLE_CSV = ROOT / "data" / "vehicles" / "shinkansen100.csv"
 RTOL = 1e-9
 
 
-def reference(vehicle, point, coherence, spectrum="fra6", rigid=False):
+def reference(vehicle, point, coherence, spectrum="fra6", rigid=False, definition=PAPER_DEFINITION):
     """Ride index of one design by the library's sweep on the design's own grid."""
     model = build_model(vehicle, 0, 0) if rigid else build_model(vehicle)
     grid = ride_grid(model, v_min_m_s=float(SPEEDS_M_S.min()))
     sweep = ride_sweep(
-        model, grid, {point.name: point}, trk.by_name(spectrum), SPEEDS_M_S, coherence
+        model,
+        grid,
+        {point.name: point},
+        trk.by_name(spectrum),
+        SPEEDS_M_S,
+        coherence,
+        definition,
     )
     return sweep["index"].to_numpy()
 
@@ -378,6 +385,108 @@ def test_a_pinned_design_is_compared_with_the_current_one(page, vehicle, points)
         wait_state(other, f"s.revision > {rev} && s.pinned === null")
         assert column(other, "ride_pinned_flexible", "index").size == 0
         assert js(other, "return model('compare').data.what.length;") == 0
+    finally:
+        other.close()
+
+
+def test_index_definition_and_speed_range_from_the_address(page, vehicle, points):
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?point=F&definition=nmvz&v_min_kmh=150&v_max_kmh=320")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert s["error"] is None, s["error"]
+        assert (s["definition"], s["v_range"]) == ("nmvz", [150.0, 320.0])
+        ref = reference(vehicle, points["F"], "partial", definition="nmvz")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        rng = js(other, "const r = model('ride_plot').x_range; return [r.start, r.end];")
+        assert rng == [150.0, 320.0]
+        assert js(other, "return model('speed_range').value;") == [150.0, 320.0]
+        # back to the paper's index in the page: the address drops the definition
+        label = f"{PAPER_DEFINITION}: {DEFINITIONS[PAPER_DEFINITION].description}"
+        element(other, "definition", "input_el").select_option(label=label)
+        wait_state(other, f"s.definition == '{PAPER_DEFINITION}'")
+        ref = reference(vehicle, points["F"], "partial")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        other.wait_for_function("() => !location.search.includes('definition=')")
+        assert "v_min_kmh=150" in other.evaluate("location.search")
+        # a range outside the explorer's speeds is refused with the valid one
+        other.goto(base + "?v_min_kmh=10")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert "v_min" in s["error"] and s["v_range"] == s["v_limits"]
+    finally:
+        other.close()
+
+
+def click_floor(page, x_m: float, y_m: float) -> tuple[float, float]:
+    """Click the floor map at the pixel of (x_m, y_m); the size of one pixel in m, (x, y)."""
+    box = js(
+        page,
+        "const v = view('floor'); const r = v.canvas_view.el.getBoundingClientRect(); "
+        "const sx = v.frame.x_scale, sy = v.frame.y_scale; "
+        "return [r.x + sx.compute(arg[0]), r.y + sy.compute(arg[1]), "
+        "Math.abs(sx.invert(1) - sx.invert(0)), Math.abs(sy.invert(1) - sy.invert(0))];",
+        [x_m, y_m],
+    )
+    page.mouse.click(box[0], box[1])
+    return box[2], box[3]
+
+
+def test_a_click_on_the_floor_map_picks_the_point(page, vehicle, points):
+    """The map's values against the library's floor map (railride.floormap, an independent
+    path: polarised auto-integrals on its own grid) and the picked point's curves against
+    ride_sweep, both to RTOL; the click lands within a pixel of its target."""
+    from railride.floormap import floor_response
+
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?point=F&coherence=uncorrelated&ks=1300000")
+        other.wait_for_function(JS_READY)
+        other.locator(".bk-Figure").nth(1).scroll_into_view_if_needed()
+        rev = state(other)["revision"]
+        px, py = click_floor(other, 10.0, 0.5)
+        s = wait_state(other, f"s.revision > {rev} && s.point_name == 'custom'")
+        assert s["error"] is None, s["error"]
+        _, x, y = s["point"]
+        assert abs(x - 10.0) <= px and abs(y - 0.5) <= py, (x, y, px, py)
+        # the x/y controls follow the pick, and the map marks it
+        for key, value in (("x_m", x), ("y_m", y)):
+            assert js(other, f"return model('slider_{key}').value;") == pytest.approx(value)
+            assert js(other, f"return view('text_{key}').input_el.value;") == f"{value:.6g}"
+        assert column(other, "floor_point", "x").tolist() == [x]
+        assert column(other, "floor_point", "y").tolist() == [y]
+        design = with_overrides(vehicle, {"ks": 1.3e6})
+        point = FloorPoint("picked", x, y)
+        ref = reference(design, point, "uncorrelated")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        # the map: the flexible body at the PSD view's speed, every cell
+        v_m_s = s["v_kmh"] / KMH_PER_M_S
+        model = build_model(design)
+        grid = ride_grid(model, v_min_m_s=float(SPEEDS_M_S.min()))
+        fr = floor_response(model, grid, trk.by_name("fra6"), [v_m_s], "uncorrelated")
+        cells = js(
+            other,
+            "const d = model('floor_map').data; return [d.x, d.y, d.value]"
+            ".map((c) => Array.from(c));",
+        )
+        xs, ys, shown = (np.array(c) for c in cells)
+        assert shown.size == xs.size > 100
+        assert xs.min() == 0.0 and xs.max() == pytest.approx(vehicle.L, rel=1e-15)
+        expected = fr.index(xs, ys)["uncorrelated"][0]
+        assert rel_err(shown, expected) < RTOL
+        # the map at the picked point is the ride plot's value at that speed
+        at = fr.index(np.array([x]), np.array([y]))["uncorrelated"][0, 0]
+        i = int(np.argmin(np.abs(SPEEDS_M_S - v_m_s)))
+        assert SPEEDS_M_S[i] == pytest.approx(v_m_s, rel=1e-12)  # the view's speed is a node
+        assert at == pytest.approx(ref[i], rel=RTOL)
+        # a click outside the floor is refused with the valid range, the point stays
+        rev = state(other)["revision"]
+        click_floor(other, -0.8, 0.0)
+        s2 = wait_state(other, f"s.revision > {rev} && s.error !== null")
+        assert "x" in s2["error"] and s2["point"] == s["point"]
     finally:
         other.close()
 

@@ -49,6 +49,9 @@ if (p.ride_title !== undefined) { set(ride.title, {text: p.ride_title}); }
 if (p.psd_title !== undefined) { set(psd.title, {text: p.psd_title}); }
 if (p.ride_ylabel !== undefined) { set(ride_yaxis, {axis_label: p.ride_ylabel}); }
 if (p.ride_y !== undefined) { set(ride.y_range, {start: p.ride_y[0], end: p.ride_y[1]}); }
+if (p.ride_x !== undefined) { set(ride.x_range, {start: p.ride_x[0], end: p.ride_x[1]}); }
+if (p.map_range !== undefined) { set(mapper, {low: p.map_range[0], high: p.map_range[1]}); }
+if (p.map_title !== undefined) { set(floor.title, {text: p.map_title}); }
 if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1]}); }
 if (p.span !== undefined) { set(span, {location: p.span}); }
 if (p.state !== undefined) {
@@ -63,6 +66,9 @@ if (p.state !== undefined) {
     q.set('spectrum', s.spectrum);
     q.set('coherence', s.coherence);
     if (s.ride_view != 'index') { q.set('ride_view', s.ride_view); }
+    if (s.definition != s.paper_definition) { q.set('definition', s.definition); }
+    if (s.v_range[0] != s.v_limits[0]) { q.set('v_min_kmh', s.v_range[0]); }
+    if (s.v_range[1] != s.v_limits[1]) { q.set('v_max_kmh', s.v_range[1]); }
     q.set('v_kmh', s.v_kmh);
     history.replaceState(null, '', '?' + q.toString());
   }

@@ -1,7 +1,8 @@
 """The explorer's plots and tables (Bokeh models), empty: the page fills them from the bundle.
 
 Named models: ``ride_<scenario>_<body>`` and ``psd_<scenario>_<body>`` (the curves' sources),
-``mode_lines``, ``modes`` and ``modes_table``, ``comfort`` and ``comfort_table``.
+``ride_plot`` (the ride figure), ``mode_lines``, ``modes`` and ``modes_table``, ``comfort``
+and ``comfort_table``, ``floor`` (the floor map's figure), ``floor_map`` (its cells) and ``floor_point`` (the chosen point).
 """
 
 from __future__ import annotations
@@ -9,12 +10,15 @@ from __future__ import annotations
 import html
 
 import numpy as np
-from bokeh.models.annotations import LabelSet, Span
+from bokeh.models.annotations import ColorBar, LabelSet, Span
 from bokeh.models.callbacks import CustomJS
+from bokeh.models.mappers import LinearColorMapper
 from bokeh.models.ranges import Range1d
 from bokeh.models.sources import ColumnDataSource
 from bokeh.models.widgets import DataTable, Div, NumberFormatter, TableColumn
+from bokeh.palettes import Viridis256
 from bokeh.plotting import figure
+from bokeh.transform import transform
 
 from ._bundle import BUNDLE_JS
 from .engine import BODIES
@@ -37,6 +41,7 @@ def ride_figure(v_min_kmh: float, v_max_kmh: float, unit: str):
         tools=TOOLS,
         x_range=Range1d(start=v_min_kmh, end=v_max_kmh),
         y_range=Range1d(start=0.0, end=1.0),
+        name="ride_plot",
     )
 
 
@@ -225,7 +230,7 @@ COMFORT_NOTE = (
 
 
 def bundle_callback(
-    bundle, sources: dict, ride, ride_yaxis, psd, span, state, tables: dict
+    bundle, sources: dict, ride, ride_yaxis, psd, span, state, tables: dict, floor, mapper
 ) -> CustomJS:
     """The page's side of the bundle (:data:`railride.explore._bundle.BUNDLE_JS`)."""
     return CustomJS(
@@ -238,6 +243,67 @@ def bundle_callback(
             "span": span,
             "state": state,
             "tables": tables,
+            "floor": floor,
+            "mapper": mapper,
         },
         code=BUNDLE_JS,
     )
+
+
+def floor_figure(length_m: float, width_m: float, cells: tuple, points: dict):
+    """The floor seen from above (x along the car from its rear end, y to the right), coloured
+    by the ride index at the PSD view's speed; the named points and the chosen one marked. A
+    click on it picks the point (the server's ``Tap`` handler).
+
+    Returns
+    -------
+    (figure, ColumnDataSource, ColumnDataSource, LinearColorMapper)
+        The figure, the map's cells (``x``, ``y`` fixed; ``value`` from the bundle), the
+        chosen point (``x``, ``y`` from the bundle) and the colour scale (its range from the
+        bundle).
+    """
+    xs, ys, dx, dy = cells
+    gx, gy = np.meshgrid(xs, ys)
+    cells_source = ColumnDataSource(
+        {"x": gx.ravel(), "y": gy.ravel(), "value": np.zeros(gx.size)}, name="floor_map"
+    )
+    mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0, name="floor_mapper")
+    pad = 0.04 * length_m
+    fig = figure(
+        width=760,
+        height=200,
+        title="ride index over the floor (flexible body, the PSD view's speed): click to pick",
+        x_axis_label="x from the rear end, m",
+        y_axis_label="y, m",
+        x_range=Range1d(start=-pad, end=length_m + pad),
+        y_range=Range1d(start=-0.5 * width_m - 0.3, end=0.5 * width_m + 0.3),
+        tools="tap,hover",
+        tooltips=[("x, m", "@x{0.00}"), ("y, m", "@y{0.00}"), ("index", "@value{0.0000}")],
+        name="floor",
+    )
+    fig.rect(
+        "x",
+        "y",
+        dx,
+        dy,
+        source=cells_source,
+        line_color=None,
+        fill_color=transform("value", mapper),
+    )
+    fig.add_layout(ColorBar(color_mapper=mapper, width=10), "right")
+    named = ColumnDataSource(
+        {
+            "x": [p.x_m for p in points.values()],
+            "y": [p.y_m for p in points.values()],
+            "name": list(points),
+        }
+    )
+    fig.scatter("x", "y", source=named, size=6, color="white", line_color="black")
+    fig.add_layout(
+        LabelSet(
+            x="x", y="y", text="name", source=named, x_offset=4, y_offset=2, text_font_size="8pt"
+        )
+    )
+    chosen = ColumnDataSource({"x": [], "y": []}, name="floor_point")
+    fig.scatter("x", "y", source=chosen, size=12, marker="x", line_width=3, color="#d62728")
+    return fig, cells_source, chosen, mapper

@@ -43,6 +43,7 @@ import numpy as np
 from bokeh.application import Application
 from bokeh.application.handlers.function import FunctionHandler
 from bokeh.document import Document
+from bokeh.events import Tap
 from bokeh.layouts import column, row
 
 # from the defining modules: bokeh.models re-exports them lazily, which type checkers do not see
@@ -51,6 +52,7 @@ from bokeh.models.sources import ColumnDataSource
 from bokeh.models.widgets import (
     Button,
     Div,
+    RangeSlider,
     Select,
     TextInput,
 )
@@ -66,6 +68,7 @@ from .engine import (
     BODIES,
     SLIDER_PARAMETERS,
     Explorer,
+    checked_speed_range,
     curves_table,
     design_value,
     mode_line_labels,
@@ -78,6 +81,7 @@ from .engine import (
     to_csv_text,
     vehicle_table,
 )
+from .floor import floor_cells, floor_map
 
 __all__ = ["ExplorerApp", "make_application", "serve"]
 
@@ -133,6 +137,10 @@ class ExplorerApp:
         self.ride_view = "index"  # or "ratio": flexible / rigid
         self.pinned: dict | None = None  # the overrides of a pinned design
         self.v_kmh = DEFAULT_V_KMH
+        self.definition = PAPER_DEFINITION
+        speeds = explorer.speeds_m_s * KMH_PER_M_S
+        self.v_limits = (float(speeds.min()), float(speeds.max()))
+        self.v_range = self.v_limits  # the ride plot's speeds, km/h
         self.revision = 0
         self._file_results: dict = {}
         self._shown: dict = {}
@@ -198,10 +206,22 @@ class ExplorerApp:
                         f"{speeds.max():g} km/h"
                     )
                 self.v_kmh = v
-            self.result = ex.evaluate(query.get("overrides", {}), self.point, self.spectrum)
+            if query.get("definition") is not None:
+                if query["definition"] not in DEFINITIONS:
+                    raise ValueError(
+                        f"definition = {query['definition']!r}: expected one of "
+                        f"{sorted(DEFINITIONS)}"
+                    )
+                self.definition = query["definition"]
+            self.v_range = checked_speed_range(
+                self.v_limits, query.get("v_min_kmh"), query.get("v_max_kmh")
+            )
+            self.result = ex.evaluate(
+                query.get("overrides", {}), self.point, self.spectrum, self.definition
+            )
             self.overrides = dict(self.result.overrides)
         except (ParameterError, ValueError) as exc:
-            self.result = ex.evaluate({}, self.point, self.spectrum)
+            self.result = ex.evaluate({}, self.point, self.spectrum, self.definition)
             return f"the address's state was refused: {exc}"
         return None
 
@@ -262,6 +282,25 @@ class ExplorerApp:
             width=130,
         )
         self.view_select.on_change("value", self._on_ride_view)
+        self.definition_select = Select(
+            title="ride index",
+            value=self.definition,
+            options=options([(k, f"{k}: {d.description}") for k, d in sorted(DEFINITIONS.items())]),
+            name="definition",
+            width=370,
+        )
+        self.definition_select.on_change("value", self._on_definition)
+        a, b = self.v_limits
+        self.range_slider = RangeSlider(
+            title="speeds of the ride plot, km/h",
+            start=a,
+            end=b,
+            value=self.v_range,
+            step=1.0,
+            name="speed_range",
+            width=350,
+        )
+        self.range_slider.on_change("value", self._on_speed_range)
         speeds = self.ex.speeds_m_s * KMH_PER_M_S
         step = float(np.round(np.min(np.diff(speeds)), 9)) if speeds.size > 1 else 1.0
         self.speed_control = Control(
@@ -309,6 +348,11 @@ class ExplorerApp:
         self.modes_source, self.modes_view = V.modes_table()
         self.comfort_source, self.comfort = V.comfort_table()
         self.compare_source, self.compare = V.compare_table()
+        self.cells = floor_cells(self.ex.vehicle)
+        self.floor, self.floor_source, self.floor_point, self.mapper = V.floor_figure(
+            self.ex.vehicle.L, self.ex.vehicle.width, self.cells, self.ex.points
+        )
+        self.floor.on_event(Tap, self._on_floor_tap)
         self.bundle = ColumnDataSource({"values": [], "meta": []}, name="bundle")
         self._bundle_js = V.bundle_callback(
             self.bundle,
@@ -318,6 +362,8 @@ class ExplorerApp:
                 "mode_lines": self.mode_lines,
                 "comfort": self.comfort_source,
                 "compare": self.compare_source,
+                "floor_map": self.floor_source,
+                "floor_point": self.floor_point,
             },
             self.ride,
             self.ride.yaxis[0],
@@ -325,6 +371,8 @@ class ExplorerApp:
             self.speed_span,
             self.state,
             {"modes": self.modes_view, "comfort": self.comfort, "compare": self.compare},
+            self.floor,
+            self.mapper,
         )
         self.bundle.js_on_change("data", self._bundle_js)
         self.layout = self._page()
@@ -334,8 +382,8 @@ class ExplorerApp:
         v = self.ex.vehicle
         header = Div(
             text=f"<b>railride explore</b> &middot; {html.escape(Path(v.source).name)} "
-            f"&middot; {self.ex.speeds_m_s.size} speeds, ride index "
-            f"{PAPER_DEFINITION} ({DEFINITIONS[PAPER_DEFINITION].description})",
+            f"&middot; {self.ex.speeds_m_s.size} speeds, {self.v_limits[0]:g}-"
+            f"{self.v_limits[1]:g} km/h &middot; the paper's ride index is {PAPER_DEFINITION}",
             width=1150,
         )
         controls = column(
@@ -348,6 +396,8 @@ class ExplorerApp:
             Div(text="<b>floor point, track, speed</b>"),
             row(self.point_select, self.spectrum_select, self.coherence_select),
             self.view_select,
+            self.definition_select,
+            self.range_slider,
             self.x_control.layout,
             self.y_control.layout,
             self.speed_control.layout,
@@ -359,34 +409,45 @@ class ExplorerApp:
         )
         note = Div(text=html.escape(V.COMFORT_NOTE), width=760, styles={"font-size": "85%"})
         views = column(
-            self.legend, self.ride, self.comfort, note, self.compare, self.psd, self.modes_view
+            self.legend,
+            self.ride,
+            self.floor,
+            self.comfort,
+            note,
+            self.compare,
+            self.psd,
+            self.modes_view,
         )
         return column(header, row(controls, views))
 
     # ------------------------------------------------------------------ computing
     def _file_result(self, point: FloorPoint, spectrum: str):
-        key = (point.x_m, point.y_m, point.name, spectrum)
+        key = (point.x_m, point.y_m, point.name, spectrum, self.definition)
         if key not in self._file_results:
             if len(self._file_results) > 16:
                 self._file_results.clear()
-            self._file_results[key] = self.ex.evaluate({}, point, spectrum)
+            self._file_results[key] = self.ex.evaluate({}, point, spectrum, self.definition)
         return self._file_results[key]
 
-    def _recompute(self, overrides=None, point=None, spectrum=None, control=None) -> bool:
+    def _recompute(
+        self, overrides=None, point=None, spectrum=None, control=None, point_name=None
+    ) -> bool:
         """Evaluate a candidate state; commit and show it, or show the error (under
-        ``control``, if given) and keep all."""
+        ``control``, if given) and keep all. ``point_name`` is committed with ``point``."""
         t0, c0 = time.perf_counter(), time.process_time()
         overrides = self.overrides if overrides is None else overrides
         point = self.point if point is None else point
         spectrum = self.spectrum if spectrum is None else spectrum
         try:
-            result = self.ex.evaluate(overrides, point, spectrum)
+            result = self.ex.evaluate(overrides, point, spectrum, self.definition)
             self._file_result(point, spectrum)
         except (ParameterError, ValueError) as exc:
             self._refuse(str(exc), control)
             return False
         self.result, self.overrides = result, dict(result.overrides)
         self.point, self.spectrum = point, spectrum
+        if point_name is not None:
+            self.point_name = point_name
         self._clear_error()
         self._push_all()
         self._last = {
@@ -433,8 +494,7 @@ class ExplorerApp:
         except (ParameterError, ValueError) as exc:
             self._refuse(str(exc), control)
             return
-        if self._recompute(point=point, control=control):
-            self.point_name = "custom"
+        self._recompute(point=point, control=control, point_name="custom")
         self._sync_controls()
 
     @combined
@@ -474,8 +534,7 @@ class ExplorerApp:
         if new == "custom" or new not in self.ex.points:
             self.point_name = "custom"
             return
-        if self._recompute(point=self.ex.points[new]):
-            self.point_name = new
+        self._recompute(point=self.ex.points[new], point_name=new)
         self._sync_controls()
 
     @combined
@@ -508,6 +567,41 @@ class ExplorerApp:
         self._push_state()
 
     @combined
+    def _on_definition(self, attr, old, new) -> None:
+        if new not in DEFINITIONS:
+            self._refuse(f"ride index = {new!r}: expected one of {sorted(DEFINITIONS)}")
+            return
+        previous, self.definition = self.definition, new
+        if not self._recompute():
+            self.definition = previous
+        self._sync_controls()
+
+    @combined
+    def _on_speed_range(self, attr, old, new) -> None:
+        try:
+            self.v_range = checked_speed_range(self.v_limits, *new)
+        except (TypeError, ValueError) as exc:
+            self._refuse(str(exc))
+            return
+        self._clear_error()
+        self._push_all()
+        self._push_state()
+
+    @combined
+    def _on_floor_tap(self, event) -> None:
+        """A click on the floor map picks the point there (to the millimetre)."""
+        if event.x is None or event.y is None:
+            return
+        x, y = round(float(event.x), 3), round(float(event.y), 3)
+        try:
+            point = self.ex.custom_point(x, y, self.result.vehicle)
+        except (ParameterError, ValueError) as exc:
+            self._refuse(str(exc))
+            return
+        self._recompute(point=point, point_name="custom")
+        self._sync_controls()
+
+    @combined
     def _on_pin(self) -> None:
         self.pinned = dict(self.overrides)
         self._push_all()
@@ -523,13 +617,15 @@ class ExplorerApp:
         """The pinned design at the current point and spectrum (None: nothing pinned)."""
         if self.pinned is None:
             return None
-        key = (tuple(sorted(self.pinned.items())), self.point, self.spectrum)
+        key = (tuple(sorted(self.pinned.items())), self.point, self.spectrum, self.definition)
         if self._shown.get("pinned_key") != key:
             self._shown["pinned_key"] = key
-            self._shown["pinned"] = self.ex.evaluate(self.pinned, self.point, self.spectrum)
+            self._shown["pinned"] = self.ex.evaluate(
+                self.pinned, self.point, self.spectrum, self.definition
+            )
         return self._shown["pinned"]
 
-    def _push_pinned(self, v_kmh: np.ndarray) -> None:
+    def _push_pinned(self, v_kmh: np.ndarray, seen: np.ndarray) -> None:
         pinned = self._pinned_result()
         curves = self._ride_curves(pinned) if pinned is not None else {}
         for body in BODIES:
@@ -538,7 +634,8 @@ class ExplorerApp:
             self._send(name, "v_kmh", v_kmh if curve.size else np.zeros(0))
             self._send(name, "index", curve)
             if curve.size:
-                self._ride_span["pinned", body] = (float(np.min(curve)), float(np.max(curve)))
+                c = curve[seen]
+                self._ride_span["pinned", body] = (float(np.min(c)), float(np.max(c)))
             else:
                 self._ride_span.pop(("pinned", body), None)
 
@@ -606,9 +703,12 @@ class ExplorerApp:
             (self.spectrum_select, self.spectrum),
             (self.coherence_select, self.coherence),
             (self.view_select, self.ride_view),
+            (self.definition_select, self.definition),
         ):
             if select.value != value:
                 select.value = value
+        if tuple(self.range_slider.value) != self.v_range:
+            self.range_slider.value = self.v_range
 
     def _shown_changed(self, what: str, key) -> bool:
         """Whether the file's curves ``what`` must be computed again (they change with the
@@ -644,16 +744,20 @@ class ExplorerApp:
         file = self._file_result(self.point, self.spectrum)
         v_kmh = self.ex.speeds_m_s * KMH_PER_M_S
         scenarios = [("current", self.result)]
-        key = (self.point, self.spectrum, self.coherence, self.ride_view)
-        if self._shown_changed("ride", key):
+        key = (self.point, self.spectrum, self.coherence, self.ride_view, self.definition)
+        new_curves = self._shown_changed("ride", key)
+        if self._shown_changed("ride_range", self.v_range) or new_curves:
             scenarios.append(("file", file))
+        seen = (v_kmh >= self.v_range[0] * (1 - 1e-12)) & (v_kmh <= self.v_range[1] * (1 + 1e-12))
         for scenario, res in scenarios:
             for body, curve in self._ride_curves(res).items():
                 name = f"ride_{scenario}_{body}"
                 self._send(name, "v_kmh", v_kmh)
                 self._send(name, "index", curve)
-                self._ride_span[scenario, body] = (float(np.min(curve)), float(np.max(curve)))
-        self._push_pinned(v_kmh)
+                part = curve[seen]  # the y range follows the speeds shown
+                self._ride_span[scenario, body] = (float(np.min(part)), float(np.max(part)))
+        self._push_pinned(v_kmh, seen)
+        self._send_prop("ride_x", list(self.v_range))
         lo = min(s[0] for s in self._ride_span.values())
         hi = max(s[1] for s in self._ride_span.values())
         self._send_prop("ride_y", nice_range(lo, hi, self._sent_props.get("ride_y")))
@@ -674,8 +778,12 @@ class ExplorerApp:
             labels = mode_line_labels(f[keep], table["mode"].to_numpy()[keep], table["name"][keep])
             self._send("mode_lines", "label", labels)
         self._send_prop("ride_title", self._ride_title())
-        unit = DEFINITIONS[PAPER_DEFINITION].unit
-        label = f"ride index, {unit}" if self.ride_view == "index" else "index / rigid body's index"
+        unit = DEFINITIONS[self.definition].unit
+        label = (
+            f"{self.definition}, {unit}"
+            if self.ride_view == "index"
+            else f"{self.definition} / the rigid body's"
+        )
         self._send_prop("ride_ylabel", label)
         self._push_speed()
 
@@ -689,7 +797,8 @@ class ExplorerApp:
         return {body: curve / rigid for body, curve in index.items()}
 
     def _ride_title(self) -> str:
-        what = "ride index" if self.ride_view == "index" else "flexible / rigid ride index"
+        d = DEFINITIONS[self.definition].description
+        what = d if self.ride_view == "index" else f"flexible / rigid: {d}"
         return (
             f"{what} against speed at {self.point.name} "
             f"(x = {self.point.x_m:g} m, y = {self.point.y_m:g} m), {self.spectrum}, {self.coherence}"
@@ -728,6 +837,7 @@ class ExplorerApp:
                 "file", self._file_result(self.point, self.spectrum), v
             )
         self._send_prop("span", self.v_kmh)
+        self._push_floor(v)
         # y range: six decades below the highest peak (the wheelset filter's anti-peaks reach
         # 1e-17 and would flatten the view), on half-decades so that it rarely moves
         top = max(self._psd_top.values())
@@ -743,6 +853,23 @@ class ExplorerApp:
             col = [r[j] for r in compare]
             self._send("compare", str(c), col if j == 0 else np.array(col, dtype=float))
 
+    def _push_floor(self, v_m_s: float) -> None:
+        """The floor map of the current design (flexible body) at the PSD view's speed and the
+        chosen point on it."""
+        xs, ys = self.cells[0], self.cells[1]
+        values = floor_map(self.result, "flexible", v_m_s, self.coherence, xs, ys).ravel()
+        self._send("floor_map", "value", values)
+        self._send("floor_point", "x", np.array([self.point.x_m]))
+        self._send("floor_point", "y", np.array([self.point.y_m]))
+        lo, hi = float(values.min()), float(values.max())
+        self._send_prop("map_range", [lo, hi if hi > lo else lo + 1e-12])
+        unit = DEFINITIONS[self.definition].unit
+        self._send_prop(
+            "map_title",
+            f"{self.definition} over the floor, flexible body, {self.v_kmh:g} km/h "
+            f"({lo:.3g}-{hi:.3g} {unit}): click to pick a point",
+        )
+
     def _push_state(self, error: str | None = None) -> None:
         self.revision += 1
         text = json.dumps(
@@ -756,6 +883,10 @@ class ExplorerApp:
                 "ride_view": self.ride_view,
                 "pinned": self.pinned,
                 "v_kmh": self.v_kmh,
+                "definition": self.definition,
+                "paper_definition": PAPER_DEFINITION,
+                "v_range": list(self.v_range),
+                "v_limits": list(self.v_limits),
                 "error": error,
                 "slots": [s.grid.size for s in self.ex.slots],
                 **self._last,

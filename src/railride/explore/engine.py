@@ -65,6 +65,7 @@ __all__ = [
     "STATE_KEYS",
     "DesignResult",
     "Explorer",
+    "checked_speed_range",
     "curves_table",
     "design_controls",
     "design_value",
@@ -180,6 +181,14 @@ class _Slot:
     weight: np.ndarray = field(repr=False)
     wk: np.ndarray = field(repr=False)
     built_s: float = 0.0
+    _index_weights: dict = field(default_factory=dict, repr=False)
+
+    def index_weight(self, definition: str) -> np.ndarray:
+        """``|W|^2`` and band of a ride-index definition on the grid (kept per definition;
+        the grid has every definition's band limits as panel edges, :func:`ride_grid`)."""
+        if definition not in self._index_weights:
+            self._index_weights[definition] = ride_index_weight(definition, self.grid.f_hz)
+        return self._index_weights[definition]
 
 
 @dataclass(frozen=True, eq=False)
@@ -187,9 +196,10 @@ class _BodyState:
     model: Model
     grid: FrequencyGrid
     wt: WheelTransfer
-    weight: np.ndarray  # |Wb|^2 and band of the ride index on the grid
+    weight: np.ndarray  # |Wb|^2 and band of the paper's index on the grid (the comfort table)
     wk: np.ndarray  # |Wk|^2 on the grid (ISO 2631-1 vertical)
-    ms: dict  # coherence -> (Nv,) mean squares
+    ms: dict  # coherence -> (Nv,) mean squares of the chosen definition
+    index_weight: np.ndarray  # |W|^2 and band of the chosen definition on the grid
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,6 +221,8 @@ class DesignResult:
         :func:`railride.frf.modes` of the flexible model.
     rebuilt : int
         Grids (and kernels) built for this design (0 on the fast path).
+    definition : str
+        The ride index's definition (:data:`railride.ride.DEFINITIONS`).
     """
 
     vehicle: Vehicle
@@ -221,9 +233,10 @@ class DesignResult:
     bodies: dict
     modes: pd.DataFrame
     rebuilt: int
+    definition: str = PAPER_DEFINITION
 
     def index(self, body: str, coherence: str) -> np.ndarray:
-        """Ride index (:data:`railride.ride.PAPER_DEFINITION`) against speed.
+        """Ride index (of :attr:`definition`) against speed.
 
         Parameters
         ----------
@@ -235,9 +248,9 @@ class DesignResult:
         Returns
         -------
         ndarray (Nv,)
-            The index, m/s^2.
+            The index, in the definition's unit (m/s^2 for the paper's).
         """
-        return DEFINITIONS[PAPER_DEFINITION].from_mean_square(self.bodies[body].ms[coherence])
+        return DEFINITIONS[self.definition].from_mean_square(self.bodies[body].ms[coherence])
 
     def psd(self, body: str, v_m_s: float, coherence: str) -> tuple[np.ndarray, np.ndarray]:
         """Vertical acceleration PSD at one speed.
@@ -443,7 +456,13 @@ class Explorer:
         return tuple(self._slots)
 
     # ------------------------------------------------------------------ evaluation
-    def evaluate(self, overrides: dict, point: FloorPoint, spectrum: str = "fra6") -> DesignResult:
+    def evaluate(
+        self,
+        overrides: dict,
+        point: FloorPoint,
+        spectrum: str = "fra6",
+        definition: str = PAPER_DEFINITION,
+    ) -> DesignResult:
         """Ride index, PSD inputs and modes of one design at one point on one spectrum.
 
         Parameters
@@ -454,6 +473,9 @@ class Explorer:
             Floor point (x, y in m).
         spectrum : str
             Track spectrum name (:data:`railride.track.SPECTRUM_NAMES`) or CSV path.
+        definition : str
+            Ride-index definition (:data:`railride.ride.DEFINITIONS`; the same grid and kernel
+            serve every one: only the contraction's weight changes).
 
         Raises
         ------
@@ -468,6 +490,10 @@ class Explorer:
         if not isinstance(point, FloorPoint):
             raise TypeError(f"point = {point!r}: expected a railride.parameters.FloorPoint")
         _spectrum(spectrum)  # an unknown name raises before any work
+        if definition not in DEFINITIONS:
+            raise ValueError(
+                f"ride index definition = {definition!r}: expected one of {sorted(DEFINITIONS)}"
+            )
         models = {"flexible": build_model(vehicle), "rigid": build_model(vehicle, 0, 0)}
         table = modes(models["flexible"])  # refuses non-physical eigenvalues and damping
         row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
@@ -490,12 +516,20 @@ class Explorer:
                 slot.grid,
                 slot.kernel.spectrum,
                 self.speeds_m_s,
-                slot.weight,
+                slot.index_weight(definition),
                 kernel=slot.kernel,
             )[0]
             for j, (body, wt) in enumerate(zip(names, wts)):
                 ms = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
-                bodies[body] = _BodyState(models[body], slot.grid, wt, slot.weight, slot.wk, ms)
+                bodies[body] = _BodyState(
+                    models[body],
+                    slot.grid,
+                    wt,
+                    slot.weight,
+                    slot.wk,
+                    ms,
+                    slot.index_weight(definition),
+                )
         overrides = {k: float(v) for k, v in overrides.items()}
         return DesignResult(
             vehicle,
@@ -506,6 +540,7 @@ class Explorer:
             {b: bodies[b] for b in BODIES},
             table,
             rebuilt,
+            definition,
         )
 
 
@@ -677,9 +712,9 @@ def curves_table(results: dict, coherence: str) -> pd.DataFrame:
         Columns (docs/conventions.md): ``scenario, body, spectrum, coherence, point, x_m, y_m,
         v_m_s, v_kmh, index, definition, unit``.
     """
-    d = DEFINITIONS[PAPER_DEFINITION]
     frames = []
     for scenario, res in results.items():
+        d = DEFINITIONS[res.definition]
         for body in BODIES:
             frames.append(
                 pd.DataFrame(
@@ -830,8 +865,50 @@ def mode_line_labels(
     return labels
 
 
+def checked_speed_range(limits: tuple[float, float], lo, hi) -> tuple[float, float]:
+    """The ride plot's speed range from texts or numbers, inside the explorer's speeds.
+
+    Parameters
+    ----------
+    limits : (float, float)
+        The explorer's slowest and fastest speed, km/h.
+    lo, hi : str, float or None
+        The range's ends, km/h (None: the limit's end).
+
+    Returns
+    -------
+    (float, float)
+        ``lo < hi``, km/h.
+
+    Raises
+    ------
+    ValueError
+        For a range outside ``limits`` or not increasing (the message names the valid one).
+    """
+    a, b = limits
+    lo_v = a if lo is None else float(lo)
+    hi_v = b if hi is None else float(hi)
+    if not a * (1 - 1e-12) <= lo_v < hi_v <= b * (1 + 1e-12):
+        raise ValueError(
+            f"speed range = {lo!r}-{hi!r} km/h: expected {a:g} <= v_min < v_max <= {b:g} "
+            "km/h (the explorer's speeds; railride explore --speeds-kmh sets them)"
+        )
+    return lo_v, hi_v
+
+
 #: Query keys of a shared state that are not design parameters.
-STATE_KEYS = ("point", "x_m", "y_m", "spectrum", "coherence", "ride_view", "v_kmh")
+STATE_KEYS = (
+    "point",
+    "x_m",
+    "y_m",
+    "spectrum",
+    "coherence",
+    "ride_view",
+    "v_kmh",
+    "definition",
+    "v_min_kmh",
+    "v_max_kmh",
+)
 
 
 def state_from_query(arguments: Mapping[str, Iterable[bytes | str]]) -> dict:
@@ -852,7 +929,8 @@ def state_from_query(arguments: Mapping[str, Iterable[bytes | str]]) -> dict:
     -------
     dict
         ``overrides`` (dict of parameter key to its text) and, where given, ``point``,
-        ``x_m``, ``y_m``, ``spectrum``, ``coherence``, ``ride_view``, ``v_kmh`` (texts).
+        ``x_m``, ``y_m``, ``spectrum``, ``coherence``, ``ride_view``, ``v_kmh``, ``definition``
+        and the ride plot's speed range ``v_min_kmh``, ``v_max_kmh`` (texts).
     """
     out: dict = {"overrides": {}}
     for key, values in arguments.items():
@@ -874,23 +952,21 @@ def parameter_value(vehicle: Vehicle, key: str) -> float:
     vehicle : Vehicle
         The design.
     key : str
-        A symbol of :data:`railride.parameters.PARAMETER_SPEC` (value in its SI unit) or
-        ``"<kind><order>.f_hz|zeta"`` for a flexible mode (Hz, or the damping ratio).
+        A symbol of :data:`railride.parameters.PARAMETER_SPEC` (value in its SI unit),
+        ``"<mode>.f_hz|zeta"`` for a flexible mode, analytic or of a tabulated set (Hz, or the
+        damping ratio), or ``"<body>.<field>"`` for an equipment body (its unit).
 
     Returns
     -------
     float
-        The value.
+        The value (:func:`design_value`).
 
     Raises
     ------
     KeyError
         For a key the design does not have.
     """
-    name, _, fld = key.partition(".")
-    if not fld:
-        return float(getattr(vehicle, key))
-    for m in vehicle.modes:
-        if f"{m.kind}{m.order}" == name:
-            return float(getattr(m, fld))
-    raise KeyError(f"parameter {key!r}: the design has no mode {name!r}")
+    try:
+        return design_value(vehicle, key)
+    except (AttributeError, ValueError):
+        raise KeyError(f"parameter {key!r}: the design has no such parameter") from None
