@@ -20,6 +20,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 from _config_check import ConfigError, check_config
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 VEHICLES = ROOT / "data" / "vehicles"
 
@@ -64,6 +68,7 @@ CASES = {
     "fig05 speed nan": ("fig05.speeds_kmh", [180.0, math.nan], ["'fig05.speeds_kmh[1]' = nan"]),
     "mode mark inf": ("mode_marks", [{"f_hz": math.inf, "label": "x"}], ["'mode_marks[0].f_hz' = inf"]),
     "step 1e-6": ("ride.speeds.step_m_s", 1e-6, ["'ride.speeds.step_m_s' = 1e-06", "85000002 speeds", "at most 100000"]),
+    "speed above 600 km/h": ("ride.speeds.max_m_s", 169.0, ["'ride.speeds.max_m_s' = 169.0", "<= 166.667 m/s (600 km/h"]),
     "speeds min > max": ("ride.speeds.min_m_s", 120.0, ["'ride.speeds.min_m_s' = 120.0", "< ride.speeds.max_m_s = 110.0"]),
     "psd band reversed": ("psd.f_min_hz", 30.0, ["'psd.f_min_hz' = 30.0", "< psd.f_max_hz = 25.0"]),
     "fig09 band empty": ("fig09.f_min_hz", 100.0, ["'fig09.f_min_hz' = 100.0", "< fig09.f_max_hz"]),
@@ -105,13 +110,18 @@ def test_shipped_config_and_example_spectrum_pass():
         check_config(_set(copy.deepcopy(CONFIG), "readings.figures_at", ok))
 
 
-def test_snakemake_stops_before_any_job(tmp_path):
+def _tree(tmp_path):
     tree = tmp_path / "wf"
     ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", ".snakemake", "results")
     tree.mkdir()
     shutil.copy2(ROOT / "Snakefile", tree / "Snakefile")
     for sub in ("config", "workflow", "data", "src"):
         shutil.copytree(ROOT / sub, tree / sub, ignore=ignore)
+    return tree
+
+
+def test_snakemake_stops_before_any_job(tmp_path):
+    tree = _tree(tmp_path)
     ride = copy.deepcopy(CONFIG["ride"])
     ride["speeds"]["step_m_s"] = 1e-6
     (tree / "bad.yaml").write_text(yaml.safe_dump({"ride": ride}))
@@ -120,11 +130,34 @@ def test_snakemake_stops_before_any_job(tmp_path):
         cwd=tree,
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=HANG_GUARD_S,
         check=False,
     )
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0, out[-2000:]
     assert "config key 'ride.speeds.step_m_s' = 1e-06" in out, out[-2000:]
     assert "Traceback" not in out and "_config_check.py" not in out, out[-2000:]
+    assert not (tree / "results").exists()
+
+
+def test_a_bad_study_sheet_stops_snakemake_before_any_job(tmp_path):
+    # Before, the sheets were parsed but their scenarios not loaded when the Snakefile loaded
+    # (an unknown `set` key, cs = -1, F.y_m = 5 and point_names [Z] all passed `snakemake -n`,
+    # and the job then failed). Now load_study checks every scenario at load.
+    tree = _tree(tmp_path)
+    sheet = yaml.safe_load((tree / "config" / "studies" / "damping.yaml").read_text())
+    sheet["scenarios"].append({"scenario": "bad", "set": {"cs": -1.0}})
+    (tree / "config" / "studies" / "damping.yaml").write_text(yaml.safe_dump(sheet))
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "study_damping"],
+        cwd=tree,
+        capture_output=True,
+        text=True,
+        timeout=HANG_GUARD_S,
+        check=False,
+    )
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0, out[-2000:]
+    assert "study 'damping', scenario 'bad'" in out and "'cs'" in out, out[-2000:]
+    assert "-1.0: expected >= 0 N s/m" in out, out[-2000:]
     assert not (tree / "results").exists()

@@ -11,8 +11,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railride import cli, track
-from railride.floormap import floor_grid, floor_map, floor_response, worst_point
+from railride import budget, cli, track
+from railride._checks import ParameterError
+from railride.budget import ResourceError
+from railride.floormap import (
+    MAP_BYTES_PER_ROW,
+    floor_grid,
+    floor_map,
+    floor_response,
+    map_estimate,
+    worst_point,
+)
 from railride.parameters import FloorPoint
 from railride.ride import ride_grid, ride_sweep
 
@@ -72,17 +81,37 @@ def test_worst_point_equals_brute_force_on_a_finer_grid(flexible, grid, fr):
         assert w["index"] == pytest.approx(at, rel=1e-9)
 
 
-def test_worst_point_located_to_0p1_m(flexible, grid, fr):
+@pytest.mark.parametrize("coherence", ["partial", "correlated"])
+def test_worst_point_located_to_0p1_m(flexible, grid, fr, coherence):
+    """Located to 0.1 m where the location is defined, and no claim where it is not.
+
+    x: against a local brute force at 0.02 m (the index's slope along x near the worst point,
+    ~1e-3 relative per 0.01 m, is twelve orders above round-off, so the argmax is decided by
+    physics). y: with partially coherent rails the index is convex in y and the worst point
+    lies on a side wall (module docstring); with correlated rails no roll or torsion is
+    excited, the index is flat in y (to ~5e-13 relative, round-off), so WHERE its maximum lies
+    across the floor is decided by round-off and differs between CPUs and BLAS builds. That
+    case asserts the physical property instead: every y at the worst x has the worst index
+    (rtol 1e-9: a roll coupling would spread it by >1e-3).
+    """
     worst = worst_point(fr, HALF, coarse_m=0.5, tol_m=0.01)
     for iv, v in enumerate(SPEEDS):
-        w = worst[(worst["coherence"] == "correlated") & np.isclose(worst["v_m_s"], v)].iloc[0]
-        xs = np.clip(np.linspace(w["x_m"] - 0.3, w["x_m"] + 0.3, 31), 0, flexible.vehicle.L)
-        ys = np.clip(np.linspace(w["y_m"] - 0.3, w["y_m"] + 0.3, 31), -HALF, HALF)
-        gx, gy = np.meshgrid(np.unique(xs), np.unique(ys), indexing="ij")
-        local = _direct(flexible, grid, list(zip(gx.ravel(), gy.ravel())), "correlated")[iv]
-        k = int(np.argmax(local))
-        assert np.hypot(w["x_m"] - gx.ravel()[k], w["y_m"] - gy.ravel()[k]) <= 0.1
-        assert w["index"] >= local[k] * (1 - 1e-12)
+        w = worst[(worst["coherence"] == coherence) & np.isclose(worst["v_m_s"], v)].iloc[0]
+        xs = np.unique(
+            np.clip(np.linspace(w["x_m"] - 0.3, w["x_m"] + 0.3, 31), 0, flexible.vehicle.L)
+        )
+        ys = np.linspace(-HALF, HALF, 5)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        local = _direct(flexible, grid, list(zip(gx.ravel(), gy.ravel())), coherence)[iv]
+        local = local.reshape(gx.shape)
+        k = int(np.argmax(local.max(axis=1)))
+        assert abs(w["x_m"] - xs[k]) <= 0.1
+        assert w["index"] >= local.max() * (1 - 1e-12)
+        if coherence == "partial":
+            assert abs(abs(w["y_m"]) - HALF) <= 0.1  # on a side wall
+        else:
+            across = fr.index(np.full(ys.size, w["x_m"]), ys)[coherence][iv]
+            np.testing.assert_allclose(across, w["index"], rtol=1e-9)
 
 
 def test_floor_map_frame(fr):
@@ -106,8 +135,40 @@ def test_bad_positions_are_refused(fr):
         fr.index([25.0], [0.0])
     with pytest.raises(ValueError, match="dx_m"):
         floor_grid(24.5, 1.69, 0.0, 0.1)
-    with pytest.raises(ValueError, match="tol_m"):
-        worst_point(fr, HALF, coarse_m=0.5, tol_m=1.0)
+    with pytest.raises(ParameterError, match="tol_m = 0"):
+        worst_point(fr, HALF, tol_m=0)
+    # the library refuses what the CLI refuses: off the 3.38 m floor, with the CLI's message
+    with pytest.raises(ParameterError, match=r"x_m, y_m = \(10.0, 5.0\): .* width/2 = 1.69 m"):
+        fr.index([10.0], [5.0])
+    for call in (lambda: floor_map(fr, 5.0), lambda: worst_point(fr, 5.0)):
+        with pytest.raises(ParameterError, match="half_width_m = 5.0: expected at most the car"):
+            call()
+
+
+def test_a_tolerance_above_the_coarse_step_widens_the_coarse_grid(fr):
+    # Oracle: the convexity in y (module docstring): the worst point of every case lies on a
+    # side wall, and x is within the tolerance of the fine search's x. Before, tol_m = 1 passed
+    # the CLI's range and then failed on the undocumented coarse_m = 0.5.
+    fine, rough = worst_point(fr, HALF, tol_m=0.01), worst_point(fr, HALF, tol_m=1.0)
+    assert np.all(np.abs(rough["y_m"]) == HALF)
+    assert np.all(np.abs(rough["x_m"] - fine["x_m"]) <= 1.0 + 0.01)
+
+
+def test_map_and_worst_point_sizes_are_refused_before_allocating(fr):
+    # a 1e-4 m grid: ~2.5e5 x 3.4e4 nodes x 4 cases, ~1e10 rows; refused by the estimate
+    # (railride.budget), not by numpy's "Unable to allocate 61.7 GiB"
+    with pytest.raises(ResourceError, match=r"dx_m = 0.0001, dy_m = 0.0001: needs about .* TB"):
+        floor_map(fr, HALF, 1e-4, 1e-4)
+    rows, nbytes, _ = map_estimate(24.5, HALF, 0.5, 0.5, 2, 2)
+    assert rows == 50 * 8 * 2 * 2 and nbytes == MAP_BYTES_PER_ROW * rows  # floor_grid's nodes
+    with budget.limits(max_minutes=1e-6), pytest.raises(ResourceError, match="worst_point: 2 sp"):
+        worst_point(fr, HALF)
+
+
+def test_worst_point_reports_progress_per_case(fr):
+    seen = []
+    worst_point(fr, HALF, tol_m=0.1, progress=lambda done, total: seen.append((done, total)))
+    assert seen == [(k, 4) for k in range(1, 5)]  # 2 coherences x 2 speeds
 
 
 def test_cli_map(tmp_path, capsys):

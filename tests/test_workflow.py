@@ -14,6 +14,10 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+#: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
+#: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
+HANG_GUARD_S = 3600
+
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = [f"fig{n:02d}" for n in range(3, 16)]
 
@@ -28,9 +32,9 @@ ride:
 """
 
 
-# A guard against a hung run, not a timing: the reduced run takes about a minute on a quiet
-# machine and over two on the shared one at load 7 (120 s stopped it there).
-def _snakemake(tree: Path, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:
+def _snakemake(
+    tree: Path, *args: str, timeout: float = HANG_GUARD_S
+) -> subprocess.CompletedProcess:
     cmd = [
         sys.executable,
         "-m",
@@ -183,7 +187,7 @@ def test_forcerun_one_figure_redraws_that_figure_only(run):
 )
 def test_bad_config_value_fails_naming_the_key(tree, bad, key):
     (tree / "bad.yaml").write_text(bad)
-    proc = _snakemake(tree, "--configfile", "bad.yaml", "-n", timeout=60)
+    proc = _snakemake(tree, "--configfile", "bad.yaml", "-n")
     assert proc.returncode != 0
     out = proc.stdout + proc.stderr
     assert "validat" in out.lower() and key in out, out[-2000:]

@@ -6,11 +6,11 @@ value and says what is expected::
 
     speeds_m_s = None: expected a non-empty 1-D array of speeds in m/s, not NoneType
 
-The exception type follows the problem: :class:`TypeError` for a value of the wrong kind
-(``None``, a string where a number belongs, a bool), :class:`ValueError` for a value of the
-right kind outside its range (``nan``, ``-1``, ``1e30``). :class:`ParameterError` (a
-``ValueError``) is raised for vehicle, mode and floor-point data and for whatever the caller
-passes as ``error``.
+The exception type follows the problem, and is always a :class:`ParameterError`:
+:class:`ParameterTypeError` (also a :class:`TypeError`) for a value of the wrong kind
+(``None``, a string where a number belongs, a bool), :class:`ParameterError` itself (a
+:class:`ValueError`) for a value of the right kind outside its range (``nan``, ``-1``,
+``1e30``), or whatever the caller passes as ``error``.
 
 This module imports nothing from railride, so every layer may use it. The functions are small
 and their signatures stable: ``check_number``, ``check_integer``, ``check_instance``,
@@ -34,6 +34,7 @@ __all__ = [
     "MAX_SPEED_KMH",
     "MAX_SPEED_M_S",
     "ParameterError",
+    "ParameterTypeError",
     "as_float_array",
     "check_array",
     "check_array_1d",
@@ -42,12 +43,20 @@ __all__ = [
     "check_integer",
     "check_number",
     "check_path",
+    "parse_range",
+    "parse_speeds_kmh",
     "range_text",
 ]
 
 
 class ParameterError(ValueError):
-    """A vehicle parameter, mode or floor-point table is missing, malformed or out of range."""
+    """A parameter, mode or floor-point table or an argument is missing, malformed or out of
+    range (a ``ValueError``)."""
+
+
+class ParameterTypeError(ParameterError, TypeError):
+    """An argument of the wrong kind (``None``, a name where an object belongs): a
+    :class:`ParameterError` and a ``TypeError`` both."""
 
 
 #: Most speeds one sweep may hold (the CLI's ``--speeds-kmh`` and the workflow's
@@ -98,8 +107,8 @@ def check_number(
     *,
     open_lo: bool = False,
     open_hi: bool = False,
-    error: type[Exception] = ValueError,
-    kind_error: type[Exception] = TypeError,
+    error: type[Exception] = ParameterError,
+    kind_error: type[Exception] = ParameterTypeError,
 ) -> float:
     """A finite real number in ``[lo, hi]`` (``open_lo``/``open_hi``: bound excluded).
 
@@ -159,13 +168,15 @@ def check_integer(
     lo: int | None = None,
     hi: int | None = None,
     *,
-    error: type[Exception] = ValueError,
+    error: type[Exception] = ParameterError,
 ) -> int:
     """An integer (``int`` or numpy integer, not ``bool``, not ``2.0``) in ``[lo, hi]``."""
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} = {_show(value)}: expected an integer, not {type(value).__name__}")
+        raise ParameterTypeError(
+            f"{name} = {_show(value)}: expected an integer, not {type(value).__name__}"
+        )
     k = int(value)
     if (lo is not None and k < lo) or (hi is not None and k > hi):
         lo_t = -math.inf if lo is None else lo
@@ -180,7 +191,9 @@ def check_instance(name: str, value: object, cls: type | tuple[type, ...], expec
     ``expected`` is the reader's wording, e.g. ``"a railride.model.Model (build_model)"``.
     """
     if not isinstance(value, cls):
-        raise TypeError(f"{name} = {_show(value)}: expected {expected}, not {type(value).__name__}")
+        raise ParameterTypeError(
+            f"{name} = {_show(value)}: expected {expected}, not {type(value).__name__}"
+        )
     return value
 
 
@@ -188,25 +201,25 @@ def check_choice(name: str, value: object, choices: Iterable[str]) -> str:
     """One of ``choices`` (strings; compared exactly)."""
     options = tuple(choices)
     if not isinstance(value, str):
-        raise TypeError(
+        raise ParameterTypeError(
             f"{name} = {_show(value)}: expected one of {', '.join(options)}, "
             f"not {type(value).__name__}"
         )
     if value not in options:
-        raise ValueError(f"{name} = {value!r}: expected one of {', '.join(options)}")
+        raise ParameterError(f"{name} = {value!r}: expected one of {', '.join(options)}")
     return value
 
 
 def check_path(name: str, value: object) -> Path:
     """A file-system path given as ``str`` or ``os.PathLike`` (not empty), as a :class:`Path`."""
     if isinstance(value, (bytes, bytearray)) or not isinstance(value, (str, os.PathLike)):
-        raise TypeError(
+        raise ParameterTypeError(
             f"{name} = {_show(value)}: expected a path (str or os.PathLike), "
             f"not {type(value).__name__}"
         )
     path = Path(value)
     if str(value).strip() == "":
-        raise ValueError(f"{name} = {value!r}: expected a path, not an empty string")
+        raise ParameterError(f"{name} = {value!r}: expected a path, not an empty string")
     return path
 
 
@@ -217,12 +230,14 @@ def _in(unit: str) -> str:
 def _float_values(name: str, value: object, what: str) -> np.ndarray:
     """``value`` as floats, or :class:`TypeError` saying it is not ``what``."""
     if value is None or isinstance(value, (str, bytes, dict, set, frozenset)):
-        raise TypeError(f"{name} = {_show(value)}: expected {what}, not {type(value).__name__}")
+        raise ParameterTypeError(
+            f"{name} = {_show(value)}: expected {what}, not {type(value).__name__}"
+        )
     raw = np.asarray(value)
     if raw.dtype == bool or not (
         np.issubdtype(raw.dtype, np.integer) or np.issubdtype(raw.dtype, np.floating)
     ):
-        raise TypeError(f"{name} = {_show(value)}: expected {what}, not dtype {raw.dtype}")
+        raise ParameterTypeError(f"{name} = {_show(value)}: expected {what}, not dtype {raw.dtype}")
     return raw.astype(float)
 
 
@@ -275,7 +290,7 @@ def check_array(
     open_lo: bool = False,
     open_hi: bool = False,
     min_size: int = 1,
-    error: type[Exception] = ValueError,
+    error: type[Exception] = ParameterError,
 ) -> np.ndarray:
     """A float array of any shape (a number: 0-d) of finite values in ``[lo, hi]``.
 
@@ -334,7 +349,7 @@ def check_array_1d(
     open_hi: bool = False,
     min_size: int = 1,
     max_size: int | None = None,
-    error: type[Exception] = ValueError,
+    error: type[Exception] = ParameterError,
 ) -> np.ndarray:
     """A 1-D float array of finite values in ``[lo, hi]``; a scalar counts as one value.
 
@@ -353,3 +368,111 @@ def check_array_1d(
     return check_array(
         name, arr, lo, hi, unit, open_lo=open_lo, open_hi=open_hi, min_size=0, error=error
     )
+
+
+def parse_range(
+    name: str,
+    value: object,
+    lo: float = 0.0,
+    hi: float = math.inf,
+    unit: str = "",
+    max_count: int = MAX_SPEEDS,
+    what: str = "values",
+) -> np.ndarray:
+    """Values from ``"first:last:step"`` (last included when on the step), ``"a,b,c"``, one
+    number or a list of numbers; every value in ``lo < v <= hi``, at most ``max_count``.
+
+    The one parser of ranges typed by a user: the CLI's ``--speeds-kmh`` and ``--values``,
+    the study sheets' ``speeds_kmh``, the workflow configuration (:func:`parse_speeds_kmh`).
+
+    Parameters
+    ----------
+    name : str
+        Option or key named in the error, e.g. ``"--speeds-kmh"``.
+    value : str, number or sequence of numbers
+        The text or values, in ``unit``.
+    lo, hi : float
+        Range of every value, ``lo < v <= hi``, in ``unit``.
+    unit : str
+        Unit in the message.
+    max_count : int
+        Most values.
+    what : str
+        The values' name in the message (``"speeds"``).
+
+    Returns
+    -------
+    ndarray
+        The values, in ``unit``.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``name``, ``value``, the syntax, the range and the count limit.
+    """
+    bound = range_text("v", lo, hi, unit, open_lo=True)
+    expected = (
+        f"'first:last:step' with first <= last and step > 0, or a comma-separated list; "
+        f"{bound}, at most {max_count} {what}"
+    )
+    fail = ParameterError(f"{name} = {_show(value)}: expected {expected}")
+    try:
+        if isinstance(value, str) and ":" in value:
+            first, last, step = (float(t) for t in value.split(":"))
+            if not (first <= last and step > 0 and math.isfinite(last - first)):
+                raise ValueError
+            count = math.floor((last - first) / step + 1e-9) + 1
+            if count > max_count:
+                raise ParameterError(
+                    f"{name} = {value!r}: {count} {what}; expected at most {max_count} {what} "
+                    "(use a larger step)"
+                )
+            values = first + step * np.arange(count)
+        else:
+            items: list
+            if isinstance(value, str):
+                items = [t for t in value.split(",") if t.strip()]
+            elif isinstance(value, (list, tuple, np.ndarray)):
+                items = list(np.ravel(value)) if isinstance(value, np.ndarray) else list(value)
+            else:
+                items = [value]
+            if any(isinstance(v, (bool, np.bool_)) or v is None for v in items):
+                raise ValueError
+            values = np.array([float(v) for v in items], dtype=float)
+    except ParameterError:
+        raise
+    except (TypeError, ValueError):
+        raise fail from None
+    if values.size > max_count:
+        raise ParameterError(f"{name}: {values.size} values, more than the {max_count} allowed")
+    if (
+        values.size == 0
+        or not np.all(np.isfinite(values))
+        or np.any((values <= lo) | (values > hi))
+    ):
+        raise fail
+    return values
+
+
+def parse_speeds_kmh(value: object, name: str = "speeds_kmh") -> np.ndarray:
+    """Train speeds, km/h: :func:`parse_range` with ``0 < v <=`` :data:`MAX_SPEED_KMH` and at
+    most :data:`MAX_SPEEDS` speeds (the one speed limit of the CLI, sheets, config, library).
+
+    Parameters
+    ----------
+    value : str, number or sequence of numbers
+        ``"90:396:2"``, ``"180,270"``, ``300`` or ``[180, 270]``, km/h.
+    name : str
+        Option or key named in the error.
+
+    Returns
+    -------
+    ndarray
+        Speeds, km/h.
+
+    Raises
+    ------
+    ParameterError
+        For anything else.
+    """
+    return parse_range(name, value, 0.0, MAX_SPEED_KMH, "km/h", MAX_SPEEDS, "speeds")

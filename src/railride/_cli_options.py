@@ -8,16 +8,26 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 
 from . import cli_measured, io
-from ._checks import MAX_SPEED_KMH, MAX_SPEEDS, check_choice, range_text
+from ._checks import MAX_SPEED_KMH, MAX_SPEEDS, check_choice, parse_speeds_kmh, range_text
 
 #: Highest frequency a command may ask for, Hz (grids grow with the band).
 MAX_F_HZ = 1000.0
 
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors as one line (``railride psd: error: ...``), exit status 2."""
+    """Usage errors as one line (``railride psd: error: ...``), exit status 2.
+
+    A value starting with ``-`` and a digit (``--points '-1,0'``, a point at x = -1 m) is a
+    value, not an option: argparse's own test knows only plain negative numbers, and said
+    "expected one argument" (no option of railride starts with a digit).
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
@@ -135,37 +145,9 @@ def _model_args(parser: argparse.ArgumentParser) -> None:
 
 
 def _parse_speeds_kmh(text: str):
-    """Speeds from "90:396:2" (first:last:step, km/h, last included when on the step) or "180,270,300"."""
-    import numpy as np
-
-    try:
-        if ":" in text:
-            first, last, step = (float(t) for t in text.split(":"))
-            if not (0 < first <= last and step > 0):
-                raise ValueError
-            count = int(np.floor((last - first) / step + 1e-9)) + 1
-            if count > MAX_SPEEDS:
-                raise ValueError
-            speeds = first + step * np.arange(count)
-        else:
-            speeds = np.array([float(t) for t in text.split(",") if t.strip()])
-    except ValueError:
-        raise ValueError(
-            f"--speeds-kmh = {text!r}: expected 'first:last:step' with 0 < first <= last, step > 0 and "
-            f"at most {MAX_SPEEDS} speeds, or a comma-separated list, in km/h"
-        ) from None
-    if (
-        speeds.size == 0
-        or speeds.size > MAX_SPEEDS
-        or not np.all(np.isfinite(speeds))
-        or np.any(speeds <= 0)
-        or np.any(speeds > MAX_SPEED_KMH)
-    ):
-        raise ValueError(
-            f"--speeds-kmh = {text!r}: expected 1 to {MAX_SPEEDS} speeds, 0 < v <= "
-            f"{MAX_SPEED_KMH:g} km/h (the wheel-rail record is 574.8 km/h)"
-        )
-    return speeds
+    """Speeds from "90:396:2" (first:last:step, km/h) or "180,270,300" (the one parser,
+    :func:`railride._checks.parse_speeds_kmh`)."""
+    return parse_speeds_kmh(text, "--speeds-kmh")
 
 
 def _parse_coherences(text: str) -> tuple[str, ...]:

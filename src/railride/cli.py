@@ -14,14 +14,15 @@ the traceback instead). Usage errors print one line as well.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 import textwrap
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import __version__, cli_measured, io
-from ._checks import ParameterError
+from . import __version__, budget, cli_measured, io, progress
+from ._checks import ParameterError, parse_range
 from ._cli_options import (
     _add_command,
     _chart_options,
@@ -70,7 +71,7 @@ def write_csv_atomic(
     railride.io.OutputError
         (an ``OSError``) naming ``path`` and the reason.
     """
-    io.write_csv(frame, path, float_format=float_format)
+    io.write_csv(frame, path, float_format, progress.printer(f"writing {path}", "rows"))
 
 
 def _default_vehicle(args) -> None:
@@ -316,6 +317,28 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _simulate_run(args, model, points, spectrum, v, coherence):
+    from . import simulate
+
+    return simulate.run_track(
+        model,
+        spectrum,
+        v,
+        points,
+        record_s=args.duration_s,
+        track_m=None if args.track_km is None else 1000.0 * args.track_km,
+        seed=args.seed,
+        coherence=coherence,
+        quantity=args.quantity,
+        band_hz=(args.f_min, args.f_max),
+        fs_min_hz=args.fs_min,
+        method=args.method,
+        start=args.start or "periodic",
+        keep_profiles=bool(args.out_profile),
+        progress=progress.printer("railride simulate", "samples"),
+    )
+
+
 def _cmd_simulate(args) -> int:
     import numpy as np
 
@@ -336,23 +359,15 @@ def _cmd_simulate(args) -> int:
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
     v = kmh_to_m_s(args.speed_kmh)
-    run = simulate.run_track(
-        model,
-        spectrum,
-        v,
-        points,
-        record_s=args.duration_s,
-        track_m=None if args.track_km is None else 1000.0 * args.track_km,
-        seed=args.seed,
-        coherence=coherence,
-        quantity=args.quantity,
-        band_hz=(args.f_min, args.f_max),
-        fs_min_hz=args.fs_min,
-        method=args.method,
-        start=args.start or "periodic",
-        keep_profiles=bool(args.out_profile),
-        progress=simulate.progress_printer("railride simulate", min_samples=1 << 18),
-    )
+    try:
+        run = _simulate_run(args, model, points, spectrum, v, coherence)
+    except budget.ResourceError as exc:  # name the option the user typed, not run_track's
+        flag, value = (
+            ("--duration-s", args.duration_s)
+            if args.track_km is None
+            else ("--track-km", args.track_km)
+        )
+        raise budget.ResourceError(f"{flag} = {value:g}: {str(exc).split(': ', 1)[1]}") from None
     print(
         f"# {run.record_s:.6g} s of track ({run.record_s * v / 1000:.6g} km at {args.speed_kmh:g} "
         f"km/h), fs = {run.fs_hz:.6g} Hz, dx = {run.dx_m:.6g} m, {run.n_samples} samples x "
@@ -398,24 +413,36 @@ def _cmd_simulate(args) -> int:
 
 def _cmd_map(args) -> int:
     from . import track
-    from .floormap import floor_map, floor_response, worst_point
+    from .floormap import check_half_width, floor_map, floor_response, map_estimate, worst_point
     from .ride import DEFINITIONS, ride_grid
 
+    if args.points_file:  # parsed, but a map covers the whole floor: say so, not ignore it
+        raise ValueError(
+            f"--points-file = {args.points_file!r}: map uses no named points (it covers the "
+            "whole floor); drop the option"
+        )
     speeds_kmh = args.speeds_kmh
     model = _build(args)
     half = 0.5 * model.vehicle.width if args.half_width_m is None else args.half_width_m
-    if half > 0.5 * model.vehicle.width * (1 + 1e-12):
-        raise ValueError(
-            f"--half-width-m = {half:g}: expected at most the car's half-width, "
-            f"{0.5 * model.vehicle.width:g} m (vehicle row 'width')"
-        )
+    half = check_half_width(model, "--half-width-m", half)
     speeds = kmh_to_m_s(speeds_kmh)
     grid = ride_grid(model, v_min_m_s=float(speeds.min()))
+    rows, nbytes, seconds = map_estimate(
+        model.vehicle.L, half, args.dx_m, args.dy_m, speeds.size, 1, grid.size, worst=True
+    )
+    budget.check(
+        f"--dx-m = {args.dx_m:g}, --dy-m = {args.dy_m:g}, --speeds-kmh: {speeds.size} speeds",
+        nbytes,
+        seconds,
+        f"{rows:.4g} rows of the map",
+    )
     fr = floor_response(
         model, grid, track.by_name(args.spectrum), speeds, args.coherence, args.definition
     )
+    worst = worst_point(
+        fr, half, tol_m=args.tol_m, progress=progress.printer("railride map", "speeds")
+    )
     table = floor_map(fr, half, args.dx_m, args.dy_m)
-    worst = worst_point(fr, half, tol_m=args.tol_m)
     if args.out:
         write_csv_atomic(table, args.out)
         print(f"wrote {len(table)} rows to {args.out}")
@@ -434,20 +461,17 @@ def _cmd_map(args) -> int:
     return 0
 
 
+#: Unit of each ``chart --parameter``'s values, for the messages.
+_VALUE_UNIT = {"bending1.f_hz": "Hz", "bending1.zeta": ""}
+
+
 def _cmd_chart(args) -> int:
     from . import track
     from .charts import design_chart, minimum_frequency
-    from .studies import Evaluator, parse_speeds_kmh
+    from .studies import Evaluator
 
     speeds_kmh = args.speeds_kmh
-    text = args.values
-    try:
-        values = parse_speeds_kmh(text if ":" in text else text.split(","), "--values")
-    except ValueError:
-        raise ValueError(
-            f"--values = {text!r}: expected 'first:last:step' or a comma-separated list of "
-            "positive values (Hz for bending1.f_hz, - for bending1.zeta)"
-        ) from None
+    values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
     model = _build(args)
     if args.tune:
         return _tune_chart(args, model, values)
@@ -458,7 +482,14 @@ def _cmd_chart(args) -> int:
             "equipment body with --tune NAME, or vary a mode with --set <mode>.f_hz=VALUE"
         )
     if model.is_rigid or model.n_bending < 1:
-        raise ValueError("chart: the car body needs its first bending mode (drop --rigid)")
+        why = (
+            "drop --rigid"
+            if args.rigid
+            else "drop --n-bending 0"
+            if args.n_bending == 0
+            else "its modes file has none"
+        )
+        raise ValueError(f"chart: the car body needs its first bending mode ({why})")
     points = _parse_points(args.points, args.points_file, model.vehicle)
     base = Evaluator(
         model.vehicle,
@@ -468,7 +499,12 @@ def _cmd_chart(args) -> int:
         args.coherence,
         args.definition,
     )
-    chart = design_chart(base, args.parameter, values)
+    try:
+        chart = design_chart(
+            base, args.parameter, values, progress=progress.printer("railride chart", "values")
+        )
+    except budget.ResourceError as exc:  # name the option the user typed
+        raise budget.ResourceError(f"--values = {args.values!r}: {str(exc).split(': ', 1)[1]}")
     if args.out:
         write_csv_atomic(chart, args.out)
         print(f"wrote {len(chart)} rows to {args.out}")
@@ -497,9 +533,8 @@ def _tune_chart(args, model, f_mount_hz) -> int:
     """``chart --tune NAME``: the absorber design chart of one equipment body."""
     from . import track
     from .absorber import ride_tuning_chart
-    from .studies import parse_speeds_kmh
 
-    zetas = parse_speeds_kmh(args.zetas if ":" in args.zetas else args.zetas.split(","), "--zetas")
+    zetas = parse_range("--zetas", args.zetas, 0.0, math.inf, "", what="damping ratios")
     points = _parse_points(args.points, args.points_file, model.vehicle)
     chart = ride_tuning_chart(
         model.vehicle,
@@ -623,6 +658,18 @@ def build_parser() -> argparse.ArgumentParser:
     """
     parser = _Parser(prog="railride", description=_DESCRIPTION, formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"railride {__version__}")
+    parser.add_argument(
+        "--max-memory-gb",
+        type=_number("--max-memory-gb", 0.0, 1e6, "GB"),
+        help=f"refuse a computation estimated above this memory, GB (default "
+        f"{budget.MAX_MEMORY_GB:g}, or RAILRIDE_MAX_MEMORY_GB)",
+    )
+    parser.add_argument(
+        "--max-minutes",
+        type=_number("--max-minutes", 0.0, 1e6, "min"),
+        help=f"refuse a computation estimated above this time, min (default "
+        f"{budget.MAX_MINUTES:g}, or RAILRIDE_MAX_MINUTES)",
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="command")
     for name, help_text, add_options, run in _COMMANDS:
         p = _add_command(sub, name, help_text)
@@ -653,8 +700,8 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success, 2 on bad input (one line on stderr), 130 on Ctrl-C, 141 on
-        a closed output pipe.
+        Exit status: 0 on success, 2 on bad input (one line on stderr), 130 on Ctrl-C, 143 on
+        SIGTERM, 141 on a closed output pipe.
     """
     parser = build_parser()
     try:
@@ -662,16 +709,21 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help (0) or a usage error (2), already printed on one line
         return exc.code if isinstance(exc.code, int) else 2
     command = args.command
+    io.raise_on_sigterm()  # SIGTERM, like Ctrl-C, removes the temporary file being written
     try:
         _check_outputs(args)
         _default_vehicle(args)
-        if command in ("psd", "sweep", "simulate", "map", "chart") and not args.points_file:
+        if command in ("psd", "sweep", "simulate", "chart") and not args.points_file:
             default = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
             args.points_file = str(default) if default.is_file() else None
-        return args.func(args)
+        with budget.limits(args.max_memory_gb, args.max_minutes):
+            return args.func(args)
     except KeyboardInterrupt:
         print(f"railride {command}: interrupted", file=sys.stderr)
         return 130
+    except io.Terminated:
+        print(f"railride {command}: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:  # e.g. `railride sweep ... | head`: stop quietly
         try:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 (no flush error at exit)

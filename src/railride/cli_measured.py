@@ -252,7 +252,7 @@ def simulate_over_profile(
         For --track-km, --duration-s or --out-profile given with --profile (the record covers
         the profile, which is the input).
     """
-    from . import records, simulate
+    from . import progress, records, simulate
     from .cli import write_csv_atomic
     from .profile import read_profile
     from .simulate_profile import run_profile
@@ -280,7 +280,7 @@ def simulate_over_profile(
         quantity=args.quantity,
         fs_min_hz=args.fs_min,
         start=args.start or "rest",
-        progress=simulate.progress_printer("railride simulate", min_samples=1 << 18),
+        progress=progress.printer("railride simulate", "samples"),
     )
     print(
         f"# profile {args.profile}: {prof.length_m / 1000:.6g} km at {prof.dx_m:g} m, "

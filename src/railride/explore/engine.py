@@ -865,7 +865,9 @@ def mode_line_labels(
     return labels
 
 
-def checked_speed_range(limits: tuple[float, float], lo, hi) -> tuple[float, float]:
+def checked_speed_range(
+    limits: tuple[float, float], lo: str | float | None, hi: str | float | None
+) -> tuple[float, float]:
     """The ride plot's speed range from texts or numbers, inside the explorer's speeds.
 
     Parameters

@@ -43,6 +43,11 @@ def floor_cells(vehicle: Vehicle, nx: int = MAP_NX, ny: int = MAP_NY) -> tuple:
     -------
     (ndarray, ndarray, float, float)
         ``x_m`` (nx,), ``y_m`` (ny,) in m, and the cell width and height, m.
+
+    Raises
+    ------
+    ValueError
+        For fewer than 2 cells either way.
     """
     if nx < 2 or ny < 2:
         raise ValueError(f"nx, ny = {nx!r}, {ny!r}: expected at least 2 cells each way")
