@@ -14,6 +14,9 @@ Cases (point A, 341 speeds, the paper's index, the vehicle file's spectrum fra6)
 2. ``bending2.f_hz`` moved by 0.4 Hz steps: each design leaves the refined zones, so the
    explorer builds a new grid and speed kernel (the slow path).
 3. The coherence dropdown: no recomputation, only the curves re-mixed and sent.
+4. Key presses on a slider's focused handle, as a user makes them (ks: ArrowRight, one step;
+   bending2.f_hz: PageUp, five steps, a new grid each time): the clock starts at the page's
+   ``keydown``, i.e. **key-press-to-repaint**.
 
 Each case: 10 changes after 2 warm-ups, median and min; the page's main-thread busy time
 (Chrome's ``TaskDuration``: wall time of its tasks, inflated on a loaded machine), the CPU time
@@ -118,13 +121,62 @@ def _task_s(cdp) -> float:
     return next(m["value"] for m in metrics if m["name"] == "TaskDuration")
 
 
+#: Arms a key-press measurement: the next key press on the page starts the clock, the new
+#: ride-index data plus two animation frames stop it (as for ``_CHANGE_JS``).
+_KEY_ARM_JS = (
+    "([watch]) => { "
+    + JS_MODEL
+    + """
+  const src = model(watch);
+  const state = model('state');
+  window.__latency = new Promise((resolve) => {
+    let t0 = null;
+    document.addEventListener('keydown', () => { t0 = performance.now(); },
+                              {capture: true, once: true});
+    const conn = src.properties.data.change;
+    const slot = () => {
+      conn.disconnect(slot);
+      const t_data = performance.now();
+      requestAnimationFrame(() => requestAnimationFrame(() => {
+        resolve({total_ms: performance.now() - t0, data_ms: t_data - t0,
+                 state: JSON.parse(state.data.json[0])});
+      }));
+    };
+    conn.connect(slot);
+  });
+}"""
+)
+
+
+def key_case(page, cdp, server, name, key, n, frames, watch="ride_current_flexible"):
+    """``n`` key presses (``key``, e.g. ArrowRight) on a slider's handle, as a user would."""
+    handle = page.evaluate_handle(
+        "(name) => { " + JS_MODEL + "return view(name).slider_el.querySelector('.noUi-handle'); }",
+        name,
+    ).as_element()
+    handle.focus()
+
+    def press(_value):
+        page.evaluate(_KEY_ARM_JS, [watch])
+        page.keyboard.press(key)
+        return page.evaluate("() => window.__latency")
+
+    return _measure(cdp, server, press, range(n), frames)
+
+
 def browser_case(page, cdp, server, name, values, frames, watch="ride_current_flexible"):
+    return _measure(
+        cdp, server, lambda v: page.evaluate(_CHANGE_JS, [name, v, watch]), values, frames
+    )
+
+
+def _measure(cdp, server, change, values, frames):
     rows = []
     cpu0 = _cpu_s(server.proc.pid)
     for i, value in enumerate(values):
         task0, chrome0 = _task_s(cdp), _browser_cpu_s()
         frames.clear()
-        r = page.evaluate(_CHANGE_JS, [name, value, watch])
+        r = change(value)
         r["browser_task_ms"] = 1e3 * (_task_s(cdp) - task0)
         r["browser_cpu_ms"] = 1e3 * (_browser_cpu_s() - chrome0)
         r["frames"] = len(frames)
@@ -233,6 +285,15 @@ def run_browser(screenshot: str | None, parts: bool = False):
         )
         for title, name, values in cases:
             out.append((title, browser_case(page, cdp, server, name, values, frames)))
+        for title, name, key in (
+            ("ks: key press (ArrowRight, one slider step)", "slider_ks", "ArrowRight"),
+            (
+                "bending2.f_hz: key press (PageUp, five slider steps: new grid + kernel)",
+                "slider_bending2.f_hz",
+                "PageUp",
+            ),
+        ):
+            out.append((title, key_case(page, cdp, server, name, key, n, frames)))
         if parts:
             out_parts = page_parts(page, cdp)
         if screenshot:

@@ -96,8 +96,7 @@ def floor_map(
     xs, ys = np.asarray(x_m, dtype=float), np.asarray(y_m, dtype=float)
     rows = _rows(model, xs, ys)  # (n_points, n_dof)
     used = np.flatnonzero(np.any(rows != 0.0, axis=0))  # the car body's coordinates only
-    eye = np.eye(model.n_dof)
-    wt = wheel_transfer(model, f, {str(k): eye[k] for k in used})
+    wt = _coordinate_transfer(result, body, used)
     tau = trk.delays(wt.wheel_x_m, v_m_s)
     phase = np.exp(-1j * (2.0 * np.pi * f)[:, None] * tau[None, :])  # (Nf, Nw)
     n = trk.spatial_frequency(f, v_m_s)
@@ -111,6 +110,25 @@ def floor_map(
     ms = np.einsum("pi,ij,pj->p", c, a, c)
     index = DEFINITIONS[result.definition].from_mean_square(np.maximum(ms, 0.0))
     return index.reshape(ys.size, xs.size)
+
+
+_TRANSFER: dict = {}
+
+
+def _coordinate_transfer(result: DesignResult, body: str, used: np.ndarray):
+    """The wheel transfer of the car-body coordinates ``used`` (identity rows), kept for the
+    last designs: a change of speed or coherence model only re-weights it (the result is
+    frozen; it is the key, by identity)."""
+    key = (id(result), body, used.tobytes())
+    hit = _TRANSFER.get(key)
+    if hit is None or hit[0] is not result:
+        if len(_TRANSFER) >= 4:
+            _TRANSFER.clear()
+        b = result.bodies[body]
+        eye = np.eye(b.model.n_dof)
+        hit = (result, wheel_transfer(b.model, b.grid.f_hz, {str(k): eye[k] for k in used}))
+        _TRANSFER[key] = hit
+    return hit[1]
 
 
 _ROWS: dict = {}
