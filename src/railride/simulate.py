@@ -795,6 +795,87 @@ def run_estimate(
     return nbytes, seconds
 
 
+def _run_arguments(
+    v_m_s: float,
+    record_s: float | None,
+    track_m: float | None,
+    seed: int,
+    coherence: str,
+    quantity: str,
+    band_hz: tuple[float, float],
+    fs_min_hz: float | None,
+    method: str,
+    start: str,
+) -> tuple[float, tuple[float, float], float, float]:
+    """:func:`run_track`'s scalar arguments checked: speed (m/s), band (Hz), lowest sample
+    rate (Hz) and record length (s), each refused with a message naming it."""
+    v = check_number("v_m_s", v_m_s, 0.0, MAX_SPEED_M_S, "m/s", open_lo=True)
+    if quantity not in _QUANTITIES:
+        raise ValueError(f"quantity = {quantity!r}: expected one of {tuple(_QUANTITIES)}")
+    if start not in ("periodic", "rest"):
+        raise ValueError(f"start = {start!r}: expected 'periodic' or 'rest'")
+    if coherence not in trk.COHERENCE_MODELS:
+        raise ValueError(f"coherence = {coherence!r}: expected one of {trk.COHERENCE_MODELS}")
+    if method not in ("random_phase", "gaussian"):
+        raise ValueError(f"method = {method!r}: expected 'random_phase' or 'gaussian'")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed = {seed!r}: expected an integer >= 0")
+    f_lo, f_hi = _check_band(band_hz)
+    fs_min = FS_PER_F_MAX * f_hi if fs_min_hz is None else _positive(fs_min_hz, "fs_min_hz", "Hz")
+    if fs_min < 2.0 * f_hi:
+        raise ValueError(
+            f"fs_min_hz = {fs_min!r}: below twice the band's f_max = {f_hi!r} Hz (Nyquist); "
+            f"use at least {FS_PER_F_MAX * f_hi:g} Hz"
+        )
+    if (record_s is None) == (track_m is None):
+        raise ValueError(
+            f"record_s = {record_s!r}, track_m = {track_m!r}: give exactly one of them"
+        )
+    if record_s is None:
+        record_s = _positive(track_m, "track_m", "m") / v
+    record_s = _positive(record_s, "record_s", "s")
+    if record_s * f_lo < 10.0:
+        raise ValueError(
+            f"record_s = {record_s!r}: a record of the band {f_lo:g}-{f_hi:g} Hz needs at least "
+            f"10 / f_min = {10.0 / f_lo:g} s (10 periods of the longest wavelength)"
+        )
+    return v, (f_lo, f_hi), fs_min, record_s
+
+
+def _rails(
+    spectrum: trk.TrackSpectrum,
+    n: int,
+    dx: float,
+    seed: int,
+    coherence: str,
+    band_hz: tuple[float, float],
+    v: float,
+    method: Literal["random_phase", "gaussian"],
+) -> tuple[np.ndarray, np.ndarray]:
+    """The right and left rail profiles (m) of one track period, ``n`` samples ``dx`` m apart,
+    band-limited to ``band_hz`` (Hz) at ``v`` (m/s), first-order-hold pre-emphasised."""
+    n_lo, n_hi = (float(x) for x in trk.spatial_frequency(list(band_hz), v))  # cycle/m
+    n_band = (n_lo, n_hi)
+    right, left = (
+        foh_preemphasis(
+            trk.synthesise_profile(
+                spectrum,
+                n * dx,
+                dx,
+                seed,
+                side,
+                coherence,
+                n_band_cyc_per_m=n_band,
+                method=method,
+            )[1]
+        )
+        for side in ("right", "left")
+    )
+    if right.size != n:
+        raise AssertionError("profile length differs from the record length")
+    return right, left
+
+
 def run_track(
     model: Model,
     spectrum: trk.TrackSpectrum,
@@ -870,36 +951,9 @@ def run_track(
         trk.TrackSpectrum,
         "a railride.track.TrackSpectrum (e.g. railride.track.by_name('fra6'))",
     )
-    v = check_number("v_m_s", v_m_s, 0.0, MAX_SPEED_M_S, "m/s", open_lo=True)
-    if quantity not in _QUANTITIES:
-        raise ValueError(f"quantity = {quantity!r}: expected one of {tuple(_QUANTITIES)}")
-    if start not in ("periodic", "rest"):
-        raise ValueError(f"start = {start!r}: expected 'periodic' or 'rest'")
-    if coherence not in trk.COHERENCE_MODELS:
-        raise ValueError(f"coherence = {coherence!r}: expected one of {trk.COHERENCE_MODELS}")
-    if method not in ("random_phase", "gaussian"):
-        raise ValueError(f"method = {method!r}: expected 'random_phase' or 'gaussian'")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed = {seed!r}: expected an integer >= 0")
-    f_lo, f_hi = _check_band(band_hz)
-    fs_min = FS_PER_F_MAX * f_hi if fs_min_hz is None else _positive(fs_min_hz, "fs_min_hz", "Hz")
-    if fs_min < 2.0 * f_hi:
-        raise ValueError(
-            f"fs_min_hz = {fs_min!r}: below twice the band's f_max = {f_hi!r} Hz (Nyquist); "
-            f"use at least {FS_PER_F_MAX * f_hi:g} Hz"
-        )
-    if (record_s is None) == (track_m is None):
-        raise ValueError(
-            f"record_s = {record_s!r}, track_m = {track_m!r}: give exactly one of them"
-        )
-    if record_s is None:
-        record_s = _positive(track_m, "track_m", "m") / v
-    record_s = _positive(record_s, "record_s", "s")
-    if record_s * f_lo < 10.0:
-        raise ValueError(
-            f"record_s = {record_s!r}: a record of the band {f_lo:g}-{f_hi:g} Hz needs at least "
-            f"10 / f_min = {10.0 / f_lo:g} s (10 periods of the longest wavelength)"
-        )
+    v, (f_lo, f_hi), fs_min, record_s = _run_arguments(
+        v_m_s, record_s, track_m, seed, coherence, quantity, band_hz, fs_min_hz, method, start
+    )
     names, xs, ys = _points(points)
     if quantity == "vertical":
         rows = np.array([model.body_vector(x, y) for x, y in zip(xs, ys)])
@@ -918,26 +972,7 @@ def run_track(
         seconds,
         f"{n + n_discard:.4g} samples at {fs:g} Hz x {len(names)} point(s)",
     )
-    n_lo, n_hi = (float(x) for x in trk.spatial_frequency([f_lo, f_hi], v))  # cycle/m
-    n_band = (n_lo, n_hi)
-    right, left = (
-        foh_preemphasis(
-            trk.synthesise_profile(
-                spectrum,
-                n * dx,
-                dx,
-                int(seed),
-                side,
-                coherence,
-                n_band_cyc_per_m=n_band,
-                method=method,
-            )[1]
-        )
-        for side in ("right", "left")
-    )
-    rails = (right, left)
-    if rails[0].size != n:
-        raise AssertionError("profile length differs from the record length")
+    rails = _rails(spectrum, n, dx, int(seed), coherence, (f_lo, f_hi), v, method)
 
     g = modal.output_matrix(acceleration_rows(model, rows))
     whole = np.floor(offsets).astype(np.int64)
