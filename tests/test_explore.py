@@ -524,7 +524,9 @@ def test_typed_value_then_export_and_screenshot(page, tmp_path, vehicle, points)
     assert s["error"] is None and s["rebuilt"] >= 1
     assert js(page, "return model('slider_bending1.f_hz').value;") == 9.22
     shown = column(page, "ride_current_flexible", "index")
-    ref = reference(with_overrides(vehicle, s["overrides"]), points["F"], "uncorrelated")
+    # the page's own point and coherence (this test does not rely on the ones before it)
+    point = FloorPoint(*s["point"])
+    ref = reference(with_overrides(vehicle, s["overrides"]), point, s["coherence"])
     assert rel_err(shown, ref) < RTOL
     paths = {}
     for name in ("export_vehicle", "export_modes", "export_curves"):
@@ -542,6 +544,7 @@ def test_typed_value_then_export_and_screenshot(page, tmp_path, vehicle, points)
     np.testing.assert_allclose(current["index"], shown, rtol=1e-9)  # written with %.10g
     # the README's screenshot: RAILRIDE_EXPLORER_SCREENSHOT=docs/explorer.png
     out = Path(os.environ.get("RAILRIDE_EXPLORER_SCREENSHOT") or tmp_path / "explorer.png")
+    page.evaluate("window.scrollTo(0, 0)")  # the export buttons' clicks scrolled the page
     page.screenshot(path=str(out))
     assert out.stat().st_size > 10_000  # a rendered page, not a blank one
     if os.environ.get("RAILRIDE_EXPLORER_SCREENSHOT"):
