@@ -276,7 +276,7 @@ def floor_figure(length_m: float, width_m: float, cells: tuple, points: dict):
         x_axis_label="x from the rear end, m",
         y_axis_label="y, m",
         x_range=Range1d(start=-pad, end=length_m + pad),
-        y_range=Range1d(start=-0.5 * width_m - 0.3, end=0.5 * width_m + 0.3),
+        y_range=Range1d(start=-0.5 * width_m - 0.3, end=0.5 * width_m + 0.6),  # room for labels
         tools="tap,hover",
         tooltips=[("x, m", "@x{0.00}"), ("y, m", "@y{0.00}"), ("index", "@value{0.0000}")],
         name="floor",
