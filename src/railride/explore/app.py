@@ -861,13 +861,18 @@ class ExplorerApp:
         self._send("floor_map", "value", values)
         self._send("floor_point", "x", np.array([self.point.x_m]))
         self._send("floor_point", "y", np.array([self.point.y_m]))
+        # the colour scale and the title move only when they must (a new range or title costs
+        # the page a re-layout of the plot and its colour bar)
         lo, hi = float(values.min()), float(values.max())
-        self._send_prop("map_range", [lo, hi if hi > lo else lo + 1e-12])
+        shown = self._sent_props.get("map_range")
+        self._send_prop(
+            "map_range", list(nice_range(lo, hi, None if shown is None else tuple(shown)))
+        )
         unit = DEFINITIONS[self.definition].unit
         self._send_prop(
             "map_title",
-            f"{self.definition} over the floor, flexible body, {self.v_kmh:g} km/h "
-            f"({lo:.3g}-{hi:.3g} {unit}): click to pick a point",
+            f"{self.definition} ({unit}) over the floor, flexible body, {self.v_kmh:g} km/h: "
+            "click to pick a point",
         )
 
     def _push_state(self, error: str | None = None) -> None:
