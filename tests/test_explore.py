@@ -31,28 +31,37 @@ from railride.explore.engine import (
     SPEEDS_M_S,
     Explorer,
     curves_table,
+    mode_line_labels,
     modes_table,
     psd_table,
     resolution_ratio,
+    short_message,
     vehicle_table,
 )
 from railride.explore.testing import JS_MODEL, JS_READY, ExplorerServer, find_chromium
 from railride.frf import PoleResidue
 from railride.model import build_model
-from railride.parameters import ParameterError, load_vehicle, with_overrides
-from railride.ride import ride_grid, ride_sweep
+from railride.parameters import FloorPoint, ParameterError, load_vehicle, with_overrides
+from railride.ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_sweep
+from railride.units import KMH_PER_M_S
 
 ROOT = Path(__file__).resolve().parents[1]
 VEHICLE_CSV = ROOT / "data" / "vehicles" / "shinkansen100.csv"
 RTOL = 1e-9
 
 
-def reference(vehicle, point, coherence, spectrum="fra6", rigid=False):
+def reference(vehicle, point, coherence, spectrum="fra6", rigid=False, definition=PAPER_DEFINITION):
     """Ride index of one design by the library's sweep on the design's own grid."""
     model = build_model(vehicle, 0, 0) if rigid else build_model(vehicle)
     grid = ride_grid(model, v_min_m_s=float(SPEEDS_M_S.min()))
     sweep = ride_sweep(
-        model, grid, {point.name: point}, trk.by_name(spectrum), SPEEDS_M_S, coherence
+        model,
+        grid,
+        {point.name: point},
+        trk.by_name(spectrum),
+        SPEEDS_M_S,
+        coherence,
+        definition,
     )
     return sweep["index"].to_numpy()
 
@@ -183,6 +192,23 @@ def test_a_design_change_reaches_the_page_in_one_bundle(explorer):
     np.testing.assert_array_equal(app.bundle.data["values"][0][c["o"] : c["o"] + c["n"]], index)
 
 
+def test_mode_line_labels_share_one_label_per_cluster():
+    # four bogie modes within 0.2 Hz near 8 Hz, the 1st bending alone at 10.2 Hz
+    f = np.array([8.0, 8.1, 8.16, 8.16, 10.18])
+    names = ["bogie bounce [++]", "bogie bounce [+-]", "bogie pitch [++]", "bogie pitch [-+]"]
+    labels = mode_line_labels(f, [4, 5, 6, 7, 8], [*names, "car-body 1st bending"])
+    assert labels == ["4-7: bogie bounce, bogie pitch", "", "", "", "8: car-body 1st bending"]
+
+
+def test_short_message_leaves_out_the_folder_only():
+    source = "/some/where/data/car.csv with overrides"
+    message = "/some/where/data/car.csv with overrides: override 'ks' = -1: expected > 0"
+    assert (
+        short_message(message, source) == "car.csv with overrides: override 'ks' = -1: expected > 0"
+    )
+    assert short_message("no path here", "car.csv") == "no path here"
+
+
 # ---------------------------------------------------------------------------- browser
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):
@@ -254,6 +280,10 @@ def test_slider_and_dropdown_give_ride_sweep(page, vehicle, points):
     assert ks == pytest.approx(ks0 + step, rel=1e-12)
     element(page, "point", "input_el").select_option("F")
     wait_state(page, "s.point[0] == 'F'")
+    # the x and y controls name F's own position, not the first point's
+    for key, value in (("x_m", points["F"].x_m), ("y_m", points["F"].y_m)):
+        title = js(page, f"return model('slider_{key}').title;")
+        assert title.endswith(f"(point F {value:.6g})"), title
     element(page, "coherence", "input_el").select_option("uncorrelated")
     s = wait_state(page, "s.coherence == 'uncorrelated'")
     assert s["error"] is None and s["overrides"] == {"ks": ks}
@@ -291,10 +321,12 @@ def test_bad_value_is_refused_and_changes_nothing(page, vehicle):
     with pytest.raises(ParameterError) as cli:
         with_overrides(vehicle, {**before["overrides"], "ks": "-1"})
     assert s["error"] == str(cli.value)
+    # the message stands under the refused input, without the vehicle file's folder
     shown = page.evaluate(
-        "() => { " + JS_MODEL + "return view('error').el.shadowRoot.textContent; }"
+        "() => { " + JS_MODEL + "return view('error_ks').el.shadowRoot.textContent; }"
     )
-    assert str(cli.value) in html.unescape(shown)
+    assert short_message(str(cli.value), vehicle.source) in html.unescape(shown)
+    assert str(Path(vehicle.source).parent) not in html.unescape(shown)
     assert s["overrides"] == before["overrides"]
     for n in names:
         after = column(page, n, "index" if n.startswith("ride") else "psd")
@@ -303,6 +335,184 @@ def test_bad_value_is_refused_and_changes_nothing(page, vehicle):
     page.wait_for_function(
         "(t) => { " + JS_MODEL + "return view('text_ks').input_el.value == t; }", arg=text_before
     )
+
+
+def test_the_address_reopens_the_same_design(page, vehicle, points):
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?ks=1300000&point=F&coherence=uncorrelated&v_kmh=250")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert s["error"] is None, s["error"]
+        assert s["overrides"] == {"ks": 1.3e6} and s["point"][0] == "F"
+        assert (s["coherence"], s["v_kmh"]) == ("uncorrelated", 250.0)
+        ref = reference(with_overrides(vehicle, {"ks": 1.3e6}), points["F"], "uncorrelated")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        assert js(other, "return model('slider_ks').value;") == 1.3e6
+        # the page keeps its committed state in its address
+        other.wait_for_function("() => location.search.includes('ks=1300000')")
+        query = dict(pair.split("=") for pair in other.evaluate("location.search")[1:].split("&"))
+        assert query["point"] == "F" and query["coherence"] == "uncorrelated"
+        # the flexible/rigid view: each body's index over the rigid body's, on the same page
+        element(other, "ride_view", "input_el").select_option(label="flexible / rigid")
+        wait_state(other, "s.ride_view == 'ratio'")
+        rigid = reference(
+            with_overrides(vehicle, {"ks": 1.3e6}), points["F"], "uncorrelated", rigid=True
+        )
+        ratio = column(other, "ride_current_flexible", "index")
+        assert rel_err(ratio, ref / rigid) < 2 * RTOL  # two indices, each to RTOL
+        np.testing.assert_array_equal(column(other, "ride_current_rigid", "index"), 1.0)
+        other.wait_for_function("() => location.search.includes('ride_view=ratio')")
+        # a refused parameter in the address: the file's design, and the message says why
+        other.goto(base + "?ks=-1")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert s["overrides"] == {} and "ks" in s["error"]
+    finally:
+        other.close()
+
+
+def test_a_pinned_design_is_compared_with_the_current_one(page, vehicle, points):
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?point=F&coherence=uncorrelated")
+        other.wait_for_function(JS_READY)
+        rev = state(other)["revision"]
+        element(other, "pin", "button_el").click()  # the file's design
+        wait_state(other, f"s.revision > {rev} && s.pinned !== null")
+        box = element(other, "text_ks", "input_el")
+        box.fill("1300000")
+        box.press("Enter")
+        s = wait_state(other, "s.overrides.ks == 1300000")
+        assert s["pinned"] == {}
+        pinned = reference(vehicle, points["F"], "uncorrelated")
+        current = reference(with_overrides(vehicle, {"ks": 1.3e6}), points["F"], "uncorrelated")
+        assert rel_err(column(other, "ride_pinned_flexible", "index"), pinned) < RTOL
+        assert rel_err(column(other, "ride_current_flexible", "index"), current) < RTOL
+        data = js(
+            other,
+            "const d = model('compare').data; return [Array.from(d.what), "
+            "Array.from(d.pinned), Array.from(d.current), Array.from(d.change)];",
+        )
+        rows = {w: (a, b, c) for w, a, b, c in zip(*data)}
+        a, b, change = rows["ks"]
+        assert (a, b) == (vehicle.ks, 1.3e6)
+        assert change == pytest.approx(100.0 * (1.3e6 / vehicle.ks - 1.0), rel=1e-12)
+        assert {w for w in rows if w.startswith("ride index")} == {
+            "ride index flexible at 298.8 km/h",
+            "ride index rigid at 298.8 km/h",
+        }
+        rev = state(other)["revision"]
+        element(other, "unpin", "button_el").click()
+        wait_state(other, f"s.revision > {rev} && s.pinned === null")
+        assert column(other, "ride_pinned_flexible", "index").size == 0
+        assert js(other, "return model('compare').data.what.length;") == 0
+    finally:
+        other.close()
+
+
+def test_index_definition_and_speed_range_from_the_address(page, vehicle, points):
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?point=F&definition=nmvz&v_min_kmh=150&v_max_kmh=320")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert s["error"] is None, s["error"]
+        assert (s["definition"], s["v_range"]) == ("nmvz", [150.0, 320.0])
+        ref = reference(vehicle, points["F"], "partial", definition="nmvz")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        rng = js(other, "const r = model('ride_plot').x_range; return [r.start, r.end];")
+        assert rng == [150.0, 320.0]
+        assert js(other, "return model('speed_range').value;") == [150.0, 320.0]
+        # back to the paper's index in the page: the address drops the definition
+        label = f"{PAPER_DEFINITION}: {DEFINITIONS[PAPER_DEFINITION].description}"
+        element(other, "definition", "input_el").select_option(label=label)
+        wait_state(other, f"s.definition == '{PAPER_DEFINITION}'")
+        ref = reference(vehicle, points["F"], "partial")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        other.wait_for_function("() => !location.search.includes('definition=')")
+        assert "v_min_kmh=150" in other.evaluate("location.search")
+        # a range outside the explorer's speeds is refused with the valid one
+        other.goto(base + "?v_min_kmh=10")
+        other.wait_for_function(JS_READY)
+        s = state(other)
+        assert "v_min" in s["error"] and s["v_range"] == s["v_limits"]
+    finally:
+        other.close()
+
+
+def click_floor(page, x_m: float, y_m: float) -> tuple[float, float]:
+    """Click the floor map at the pixel of (x_m, y_m); the size of one pixel in m, (x, y)."""
+    box = js(
+        page,
+        "const v = view('floor'); const r = v.canvas_view.el.getBoundingClientRect(); "
+        "const sx = v.frame.x_scale, sy = v.frame.y_scale; "
+        "return [r.x + sx.compute(arg[0]), r.y + sy.compute(arg[1]), "
+        "Math.abs(sx.invert(1) - sx.invert(0)), Math.abs(sy.invert(1) - sy.invert(0))];",
+        [x_m, y_m],
+    )
+    page.mouse.click(box[0], box[1])
+    return box[2], box[3]
+
+
+def test_a_click_on_the_floor_map_picks_the_point(page, vehicle, points):
+    """The map's values against the library's floor map (railride.floormap, an independent
+    path: polarised auto-integrals on its own grid) and the picked point's curves against
+    ride_sweep, both to RTOL; the click lands within a pixel of its target."""
+    from railride.floormap import floor_response
+
+    base = page.url.split("?")[0]
+    other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})
+    try:
+        other.goto(base + "?point=F&coherence=uncorrelated&ks=1300000")
+        other.wait_for_function(JS_READY)
+        other.locator(".bk-Figure").nth(1).scroll_into_view_if_needed()
+        rev = state(other)["revision"]
+        px, py = click_floor(other, 10.0, 0.5)
+        s = wait_state(other, f"s.revision > {rev} && s.point_name == 'custom'")
+        assert s["error"] is None, s["error"]
+        _, x, y = s["point"]
+        assert abs(x - 10.0) <= px and abs(y - 0.5) <= py, (x, y, px, py)
+        # the x/y controls follow the pick, and the map marks it
+        for key, value in (("x_m", x), ("y_m", y)):
+            assert js(other, f"return model('slider_{key}').value;") == pytest.approx(value)
+            assert js(other, f"return view('text_{key}').input_el.value;") == f"{value:.6g}"
+        assert column(other, "floor_point", "x").tolist() == [x]
+        assert column(other, "floor_point", "y").tolist() == [y]
+        design = with_overrides(vehicle, {"ks": 1.3e6})
+        point = FloorPoint("picked", x, y)
+        ref = reference(design, point, "uncorrelated")
+        assert rel_err(column(other, "ride_current_flexible", "index"), ref) < RTOL
+        # the map: the flexible body at the PSD view's speed, every cell
+        v_m_s = s["v_kmh"] / KMH_PER_M_S
+        model = build_model(design)
+        grid = ride_grid(model, v_min_m_s=float(SPEEDS_M_S.min()))
+        fr = floor_response(model, grid, trk.by_name("fra6"), [v_m_s], "uncorrelated")
+        cells = js(
+            other,
+            "const d = model('floor_map').data; return [d.x, d.y, d.value]"
+            ".map((c) => Array.from(c));",
+        )
+        xs, ys, shown = (np.array(c) for c in cells)
+        assert shown.size == xs.size > 100
+        assert xs.min() == 0.0 and xs.max() == pytest.approx(vehicle.L, rel=1e-15)
+        expected = fr.index(xs, ys)["uncorrelated"][0]
+        assert rel_err(shown, expected) < RTOL
+        # the map at the picked point is the ride plot's value at that speed
+        at = fr.index(np.array([x]), np.array([y]))["uncorrelated"][0, 0]
+        i = int(np.argmin(np.abs(SPEEDS_M_S - v_m_s)))
+        assert SPEEDS_M_S[i] == pytest.approx(v_m_s, rel=1e-12)  # the view's speed is a node
+        assert at == pytest.approx(ref[i], rel=RTOL)
+        # a click outside the floor is refused with the valid range, the point stays
+        rev = state(other)["revision"]
+        click_floor(other, -0.8, 0.0)
+        s2 = wait_state(other, f"s.revision > {rev} && s.error !== null")
+        assert "x" in s2["error"] and s2["point"] == s["point"]
+    finally:
+        other.close()
 
 
 def test_typed_value_then_export_and_screenshot(page, tmp_path, vehicle, points):
@@ -314,7 +524,9 @@ def test_typed_value_then_export_and_screenshot(page, tmp_path, vehicle, points)
     assert s["error"] is None and s["rebuilt"] >= 1
     assert js(page, "return model('slider_bending1.f_hz').value;") == 9.22
     shown = column(page, "ride_current_flexible", "index")
-    ref = reference(with_overrides(vehicle, s["overrides"]), points["F"], "uncorrelated")
+    # the page's own point and coherence (this test does not rely on the ones before it)
+    point = FloorPoint(*s["point"])
+    ref = reference(with_overrides(vehicle, s["overrides"]), point, s["coherence"])
     assert rel_err(shown, ref) < RTOL
     paths = {}
     for name in ("export_vehicle", "export_modes", "export_curves"):
@@ -332,6 +544,7 @@ def test_typed_value_then_export_and_screenshot(page, tmp_path, vehicle, points)
     np.testing.assert_allclose(current["index"], shown, rtol=1e-9)  # written with %.10g
     # the README's screenshot: RAILRIDE_EXPLORER_SCREENSHOT=docs/explorer.png
     out = Path(os.environ.get("RAILRIDE_EXPLORER_SCREENSHOT") or tmp_path / "explorer.png")
+    page.evaluate("window.scrollTo(0, 0)")  # the export buttons' clicks scrolled the page
     page.screenshot(path=str(out))
     assert out.stat().st_size > 10_000  # a rendered page, not a blank one
     if os.environ.get("RAILRIDE_EXPLORER_SCREENSHOT"):

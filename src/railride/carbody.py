@@ -9,7 +9,7 @@ a mode of the set, ``<mode>.f_hz|zeta``, or an equipment body, ``<body>.<field>`
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -147,7 +147,10 @@ class ExtraOverrides:
         ms = self.vehicle.mode_set
         mode_changes = {k: v for k, v in self.changes.items() if k[0] in self.modes}
         if mode_changes:
-            arrays = {f: np.array(getattr(ms, f), dtype=float) for f in self.MODE_FIELDS}
+            assert ms is not None  # self.modes are the set's names
+            arrays: dict[str, Any] = {
+                f: np.array(getattr(ms, f), dtype=float) for f in self.MODE_FIELDS
+            }
             for (name, fld), value in mode_changes.items():
                 arrays[fld][self.modes.index(name)] = value
             out["mode_set"] = replace(ms, **arrays, source=f"{ms.source} with overrides")

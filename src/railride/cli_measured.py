@@ -10,8 +10,20 @@ import argparse
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-__all__ = ["add_commands", "add_simulate_profile_args", "simulate_over_profile"]
+if TYPE_CHECKING:
+    from .model import Model
+    from .simulate import TrackRun
+
+__all__ = [
+    "add_simulate_profile_args",
+    "comfort_options",
+    "run_comfort",
+    "run_track_estimate",
+    "simulate_over_profile",
+    "track_options",
+]
 
 _EPILOG = {
     "comfort": """examples:
@@ -38,7 +50,19 @@ def _stem_path(path: str, suffix: str) -> Path:
     return p.with_name(p.stem + suffix)
 
 
-def _cmd_comfort(args) -> int:
+def run_comfort(args: argparse.Namespace) -> int:
+    """``railride comfort --record``: the record's indices, blocks and figures.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status 0.
+    """
     from . import records
     from .cli import write_csv_atomic
     from .io import save_figure
@@ -74,7 +98,19 @@ def _cmd_comfort(args) -> int:
     return 0
 
 
-def _cmd_track(args) -> int:
+def run_track_estimate(args: argparse.Namespace) -> int:
+    """``railride track --profile``: the profile's spectrum and FRA fit.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status 0.
+    """
     from . import profile
     from .cli import write_csv_atomic
     from .io import save_figure
@@ -103,23 +139,16 @@ def _cmd_track(args) -> int:
     return 0
 
 
-def add_commands(
-    sub: argparse._SubParsersAction,
-    add_command: Callable[..., argparse.ArgumentParser],
-    out_arg: Callable[..., None],
-    number: Callable[..., Callable[[str], float]],
-) -> None:
-    """Add ``comfort`` and ``track`` to the ``railride`` sub-parsers.
+def comfort_options(p: argparse.ArgumentParser, out_arg: Callable[..., None]) -> None:
+    """The options of ``railride comfort`` (a row of :data:`railride.cli._COMMANDS`).
 
     Parameters
     ----------
-    sub : argparse._SubParsersAction
-        The sub-parsers.
-    add_command, out_arg, number : callable
-        :mod:`railride.cli`'s helpers (a command with examples, an output option, a bounded
-        number).
+    p : argparse.ArgumentParser
+        The ``comfort`` parser.
+    out_arg : callable
+        :mod:`railride.cli`'s output-option helper.
     """
-    p = add_command(sub, "comfort", "EN 12299 / ISO 2631-1 evaluation of a measured ride record")
     p.epilog = _EPILOG["comfort"]
     p.add_argument("--record", required=True, help="record CSV (.csv.gz: gzip)")
     p.add_argument(
@@ -136,9 +165,22 @@ def add_commands(
     out_arg(p, help_text="CSV of the indices, point,quantity,value,unit (default: stdout)")
     out_arg(p, "--out-blocks", "CSV of the 5 s block r.m.s. values per point")
     out_arg(p, "--out-figure", "figure of Cc(t) and the PSD (.png/.pdf; data as _cc/_psd CSVs)")
-    p.set_defaults(func=_cmd_comfort)
 
-    p = add_command(sub, "track", "track spectrum estimated from a measured rail-level profile")
+
+def track_options(
+    p: argparse.ArgumentParser,
+    out_arg: Callable[..., None],
+    number: Callable[..., Callable[[str], float]],
+) -> None:
+    """The options of ``railride track`` (a row of :data:`railride.cli._COMMANDS`).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The ``track`` parser.
+    out_arg, number : callable
+        :mod:`railride.cli`'s helpers (an output option, a bounded number).
+    """
     p.epilog = _EPILOG["track"]
     p.add_argument("--profile", required=True, help="profile CSV: x_m, z_right_m, z_left_m (m)")
     p.add_argument(
@@ -147,10 +189,9 @@ def add_commands(
         default=1024.0,
         help="Welch segment length, m",
     )
-    p.add_argument("--out", required=True, help="spectrum CSV to write (a --spectrum file)")
+    out_arg(p, help_text="spectrum CSV to write (a --spectrum file)", required=True)
     out_arg(p, "--out-fit", "CSV of the fitted FRA parameters and their standard errors")
     out_arg(p, "--out-figure", "figure of the estimate, band, fit and FRA classes (.png/.pdf)")
-    p.set_defaults(func=_cmd_track)
 
 
 def add_simulate_profile_args(p: argparse.ArgumentParser, out_arg: Callable[..., None]) -> None:
@@ -177,7 +218,7 @@ def add_simulate_profile_args(p: argparse.ArgumentParser, out_arg: Callable[...,
     )
 
 
-def write_run_profile(run: object, path: str) -> None:
+def write_run_profile(run: TrackRun, path: str) -> None:
     """The rails of a synthesised run as a ``--profile`` file (17 significant digits)."""
     from .profile import write_profile
     from .simulate_profile import profile_of_run
@@ -188,7 +229,7 @@ def write_run_profile(run: object, path: str) -> None:
 
 def simulate_over_profile(
     args: argparse.Namespace,
-    build: Callable[[argparse.Namespace], object],
+    build: Callable[[argparse.Namespace], Model],
     parse_points: Callable[..., dict],
 ) -> int:
     """``railride simulate --profile``: the run over the profile, its record and its indices.

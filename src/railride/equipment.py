@@ -203,7 +203,7 @@ def load_equipment(path: str | Path, vehicle: Vehicle | None = None) -> tuple[Eq
     if t.empty:
         raise ParameterError(f"{path}: no rows (one row per body, columns {list(COLUMNS)})")
     out: list[Equipment] = []
-    for i, row in t.iterrows():
+    for i, (_, row) in enumerate(t.iterrows()):
         where = f"{path}: row {i + 2}"
         name = row["name"].strip()
         if any(e.name == name for e in out):

@@ -151,7 +151,7 @@ class Model:
         if "torsion" in parts:
             for m in range(1, self.n_torsion + 1):
                 c[2 + self.n_bending + m] = y_m * float(torsion_shape(m, x_m, v.L))
-        if self.n_tabulated and parts & {"bending", "torsion"}:
+        if v.mode_set is not None and self.n_tabulated and parts & {"bending", "torsion"}:
             c[3 : 3 + self.n_tabulated] = v.mode_set.shape_at(x_m, y_m, "floor point")
         return c
 
@@ -178,8 +178,9 @@ class Model:
         if "torsion" in parts:
             for m in range(1, self.n_torsion + 1):
                 c[2 + self.n_bending + m] = float(torsion_shape(m, x_m, self.vehicle.L))
-        if self.n_tabulated and "torsion" in parts:  # the set's roll chord at x
-            c[3 : 3 + self.n_tabulated] = self.vehicle.mode_set.roll_at(x_m)
+        ms = self.vehicle.mode_set
+        if ms is not None and self.n_tabulated and "torsion" in parts:  # the set's roll chord
+            c[3 : 3 + self.n_tabulated] = ms.roll_at(x_m)
         return c
 
     def dof_vector(self, name: str) -> np.ndarray:

@@ -42,7 +42,7 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -125,7 +125,7 @@ class ModeSet:
     shapes: np.ndarray
     source: str = "<code>"
     dropped: tuple[str, ...] = ()
-    _tri: object = field(default=None, repr=False)
+    _tri: Any = field(default=None, repr=False)  # scipy.spatial.Delaunay (untyped)
 
     def __post_init__(self) -> None:
         src = self.source
@@ -511,7 +511,10 @@ def read_mode_csv(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
     modes = list(dict.fromkeys(t["mode"].str.strip()))
     mode_col = t["mode"].str.strip().to_numpy()
     ref_nodes = None
-    f, zeta, mass, shapes = [], [], [], []
+    f: list[float] = []
+    zeta: list[float] = []
+    mass: list[float] = []
+    shapes: list[np.ndarray] = []
     for name in modes:
         rows = np.flatnonzero(mode_col == name)
         for col, out in (("f_hz", f), ("zeta", zeta), ("modal_mass", mass)):
@@ -631,8 +634,12 @@ def read_mode_uff(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
         raise ParameterError(f"{path}: no node positions (UFF dataset 2411 or 15)")
     if not modes:
         raise ParameterError(f"{path}: no mode shapes (UFF dataset 55)")
-    names, f, zeta, mass, shapes = [], [], [], [], []
-    ref = None
+    names: list[str] = []
+    f: list[float] = []
+    zeta: list[float] = []
+    mass: list[float] = []
+    shapes: list[np.ndarray] = []
+    ref: np.ndarray | None = None
     for s in modes:
         name = f"mode{s.get('mode_n', len(names) + 1)}"
         what = f"{path}: dataset 55 {name!r}"
@@ -657,6 +664,7 @@ def read_mode_uff(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
         zeta.append(float(s.get("modal_damp_vis", np.nan)))
         mass.append(float(s.get("modal_m", np.nan)))
         shapes.append(np.asarray(s["r3"], dtype=float)[order])
+    assert ref is not None  # modes is not empty
     xy = np.array([pos[int(n)] for n in ref])
     return _from_table(str(path), names, f, zeta, mass, ref, xy, np.array(shapes), rigid_hz)
 

@@ -443,9 +443,11 @@ def evaluate(
             values[f"Wz_{a}"] = (comfort.sperling_wz_time(record.accel[a], fs, direction), "-")
     iso = {}
     for a, x in record.accel.items():
-        w = weighted[a] if ISO_WEIGHTING[a] == EN_WEIGHTING[a] else None
-        if w is None:
-            w = _weighted(x, ISO_WEIGHTING[a], fs, None, periodic)
+        w = (
+            weighted[a]
+            if ISO_WEIGHTING[a] == EN_WEIGHTING[a]
+            else _weighted(x, ISO_WEIGHTING[a], fs, None, periodic)
+        )
         iso[a] = float(np.sqrt(np.mean(w * w)))
         values[f"a_w_{a}"] = (iso[a], "m/s^2")
         if a == "z":
@@ -465,13 +467,12 @@ def _psd(record: Record) -> pd.DataFrame:
     from scipy import signal
 
     nper = min(record.n_samples, round(20.0 * record.fs_hz))
-    out = None
+    columns: dict[str, np.ndarray] = {}
     for a, x in record.accel.items():
         f, p = signal.welch(x, fs=record.fs_hz, window="hann", nperseg=nper, detrend="constant")
-        if out is None:
-            out = pd.DataFrame({"f_hz": f})
-        out[f"psd_{a}_m2_s4_per_hz"] = p
-    return out
+        columns.setdefault("f_hz", f)
+        columns[f"psd_{a}_m2_s4_per_hz"] = p
+    return pd.DataFrame(columns)
 
 
 def summary_table(evaluations: list[Evaluation]) -> pd.DataFrame:

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .io import write_atomic
+from .units import KMH_PER_M_S
 
 if TYPE_CHECKING:
     from .simulate import TrackRun
@@ -72,7 +73,7 @@ def _csv_chunks(run: TrackRun, float_format: str):
             run.body,
             run.spectrum,
             run.coherence,
-            fmt(run.v_m_s * 3.6),
+            fmt(run.v_m_s * KMH_PER_M_S),
             str(run.seed),
             _csv_field(name),
             fmt(run.x_m[j]),

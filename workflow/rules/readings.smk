@@ -10,11 +10,14 @@ SELECTION_LIB = [
 
 
 rule readings:
+    """Every claim in every declared reading of the paper (the readings scan): tables, figure
+    and the Markdown section of the validation page."""
     input:
         vehicle=config["vehicle"],
         modes=config["modes"],
         points=config["points"],
         claims="data/targets/claims.csv",
+        claim_labels="data/targets/claim_labels.csv",
         sentences="data/targets/sentences.csv",
         style=STYLE,
         lib=LIB_COMPUTE + LIB_PLOT + VALIDATION_LIB + READINGS_LIB + SELECTION_LIB,
@@ -37,6 +40,8 @@ rule readings:
         pdf="results/figures/readings.pdf",
     log:
         "results/logs/readings.log",
+    benchmark:
+        "results/benchmarks/readings.tsv"
     # the chain readings -> validation -> verdict is the longest: start it first
     priority: 10
     conda:

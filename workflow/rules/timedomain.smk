@@ -7,9 +7,10 @@ FIG16_TARGETS = figure_outputs("fig16") + ["results/data/fig16_psd.csv"]
 
 
 rule fig16:
+    """Fig. 16: time-domain records against the frequency-domain chain (PSD and ride index)."""
     input:
         **VEHICLE_INPUTS,
-        simulate_lib="src/railride/simulate.py",
+        simulate_lib=["src/railride/simulate.py", "src/railride/simcheck.py"],
         style=STYLE,
         plot_lib=LIB_PLOT,
     output:
@@ -19,11 +20,14 @@ rule fig16:
             "results/figures/fig16.png",
             caption="../report/fig16.rst",
             category="Figures",
-            labels={"figure": "fig16"},
+            subcategory="Beyond the paper: time domain",
+            labels={"figure": "Fig. 16", "file": "figure (PNG)"},
         ),
         pdf="results/figures/fig16.pdf",
     log:
         "results/logs/fig16.log",
+    benchmark:
+        "results/benchmarks/fig16.tsv"
     conda:
         CONDA_ENV
     params:

@@ -25,6 +25,8 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 
+from railride.units import KMH_PER_M_S
+
 __all__ = ["ConfigError", "check_config", "figures_settings"]
 
 #: Speeds per sweep without railride importable (railride._checks.MAX_SPEEDS otherwise).
@@ -77,7 +79,7 @@ def _max_speed_m_s() -> float:
     try:
         from railride._checks import MAX_SPEED_M_S
     except ImportError:
-        return 600.0 / 3.6
+        return 600.0 / KMH_PER_M_S
     return MAX_SPEED_M_S
 
 
@@ -93,7 +95,7 @@ def _sweep_speeds(config: Mapping) -> list[float]:
             raise _fail(
                 f"ride.speeds.{key}",
                 v,
-                f"expected <= {v_max:.6g} m/s ({v_max * 3.6:g} km/h, the engine's limit)",
+                f"expected <= {v_max:.6g} m/s ({v_max * KMH_PER_M_S:g} km/h, the engine's limit)",
             )
     count = math.floor((hi - lo) / step + 1e-9) + 1 + len(s.get("include_m_s", []))
     cap = _max_speeds()
@@ -163,9 +165,9 @@ def _check_files(config: Mapping, speeds_m_s: list[float]) -> None:
         (
             "psd.f_min_hz-psd.f_max_hz at psd.v_kmh and fig05.speeds_kmh",
             psd,
-            [v / 3.6 for v in [psd["v_kmh"], *config["fig05"]["speeds_kmh"]]],
+            [v / KMH_PER_M_S for v in [psd["v_kmh"], *config["fig05"]["speeds_kmh"]]],
         ),
-        ("fig09.f_min_hz-fig09.f_max_hz at fig09.v_kmh", config["fig09"], [config["fig09"]["v_kmh"] / 3.6]),
+        ("fig09.f_min_hz-fig09.f_max_hz at fig09.v_kmh", config["fig09"], [config["fig09"]["v_kmh"] / KMH_PER_M_S]),
     ]  # fmt: skip
     for where, band, speeds in uses:
         _load(

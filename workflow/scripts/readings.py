@@ -114,7 +114,9 @@ write_text(SR.render_scan_markdown(summary), sm.output.summary)
 matrix = S.scan_matrix(scan)
 write_csv(matrix, sm.output.data)
 with matplotlib.rc_context(fname=sm.input.style):
-    fig = P.readings_scan(matrix)
+    labels = pd.read_csv(sm.input.claim_labels, keep_default_na=False)
+    short = dict(zip(labels["id"], labels["label"]))
+    fig = P.readings_scan(matrix, short)
     freeze_layout(fig)  # one layout for both files, not one per save
     save_figure(fig, [sm.output.png, sm.output.pdf])
 log.info(

@@ -129,7 +129,7 @@ class SelectionNoise:
 
 def selection_noise(
     P: np.ndarray,
-    reading_ids: Sequence[int],
+    reading_ids: Sequence[int] | np.ndarray,
     focus: int | None = None,
     weights: np.ndarray | None = None,
     seed: int = 20,
@@ -267,7 +267,7 @@ def noise_table(
     """
     ids_all, rd_all, P_all = pass_matrix(scan_frame)
     ident = sorted(scores_frame.loc[scores_frame["identified"], "reading"].astype(int))
-    kinds = [("rows", None)]
+    kinds: list[tuple[str, np.ndarray | None]] = [("rows", None)]
     if weights is not None:
         kinds.append(("sentences", np.array([float(weights.get(c, 0.0)) for c in ids_all])))
     out = []

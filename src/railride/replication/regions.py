@@ -53,10 +53,10 @@ def y_dependent(y_frame: pd.DataFrame) -> list[str]:
     list of str
         Claim ids, in the scan's order.
     """
-    out = []
+    out: list[str] = []
     for cid, part in y_frame.groupby("id", sort=False):
         if part["value"].nunique() > 1:
-            out.append(cid)
+            out.append(str(cid))
     return out
 
 
@@ -112,10 +112,12 @@ def joint_y_scan(
             & scan_frame["speed_step_m_s"].isin(steps)
             & scan_frame["y_side_m"].astype(float).isin(ys)
         ]
-        for r in part.to_dict("records"):
-            cid = r["id"]
-            key = (cid, float(r["y_side_m"])) + tuple(r[f] for f in deps[cid] if f != "y_side_m")
-            cache[key] = (r["value"], bool(r["pass"]), float(r["error"]))
+        for rec in part.to_dict("records"):
+            cid = rec["id"]
+            key = (cid, float(rec["y_side_m"])) + tuple(
+                rec[f] for f in deps[cid] if f != "y_side_m"
+            )
+            cache[key] = (rec["value"], bool(rec["pass"]), float(rec["error"]))
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
     for r in combos:
         levels = r.as_dict()
@@ -244,8 +246,8 @@ def classify(
     rows = []
     for cid, lv in levels.iterrows():
         ok_lv = scan_frame.loc[scan_frame["id"] == cid, "pass"].to_numpy(bool)
-        jpart = joint[joint["id"] == cid] if joint is not None else None
-        has_y = jpart is not None and len(jpart) > 0
+        jpart = joint[joint["id"] == cid] if joint is not None else pd.DataFrame()
+        has_y = len(jpart) > 0
         ok_all = np.concatenate([ok_lv, jpart["pass"].to_numpy(bool)]) if has_y else ok_lv
         n, N = int(ok_all.sum()), ok_all.size
         cls = "robust" if n == N else ("irreconcilable" if n == 0 else "reading-dependent")

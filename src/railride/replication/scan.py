@@ -23,7 +23,7 @@ from .. import track as trk
 from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
 from .claims import judge, load_claims, paper_values
-from .context import ClaimContext
+from .context import V_PSD, ClaimContext
 from .measures import METHODS
 from .readings import (
     DEFAULT_READING,
@@ -199,12 +199,12 @@ class ReadingContext(ClaimContext):
         self,
         body: str,
         coherence: str = "partial",
-        v_m_s: float = 300 / 3.6,
+        v_m_s: float = V_PSD,
         quantity: str = "vertical",
     ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         self.touched.add("psd")
         r = self.reading
-        key = (
+        key: tuple = (
             "psd",
             body,
             coherence,

@@ -88,6 +88,7 @@ SCAN_COLUMNS = ("reading", "id", "role", "pass", "error")
 
 def _check_scan(frame: object, where: str) -> None:
     check_instance(where, frame, pd.DataFrame, "a scan table (pandas DataFrame)")
+    assert isinstance(frame, pd.DataFrame)  # check_instance raised otherwise (for mypy)
     missing = [c for c in (*SCAN_COLUMNS, *FACTORS) if c not in frame.columns]
     if missing:
         raise ParameterError(
@@ -190,7 +191,11 @@ def choose_default(scan_frame: pd.DataFrame) -> tuple[Reading | None, dict]:
     """
     sc = scores(scan_frame)
     ids = identified_set(sc)
-    info = {"identified": len(ids), "readings": len(sc), "tied_after_departures": 0}
+    info: dict[str, int | None] = {
+        "identified": len(ids),
+        "readings": len(sc),
+        "tied_after_departures": 0,
+    }
     if ids.empty:
         info["independent"] = None
         return None, info
