@@ -13,12 +13,11 @@ import pandas as pd
 import pytest
 
 from conftest import VEHICLE_CSV
-from railride import simulate
+from railride import budget, simulate
 from railride import track as trk
 from railride.cli import main
 from railride.profile import Profile, read_profile, write_profile
 from railride.simulate_profile import (
-    MAX_VALUES,
     profile_of_run,
     profile_sample_rate,
     run_profile,
@@ -155,7 +154,7 @@ def test_cli_simulate_profile_reproduces_the_synthesised_run(tmp_path, capsys):
 # ----------------------------------------------------------------------------- bad input
 def test_bad_profile_runs_are_refused_with_their_sizes(flexible, points, tmp_path, capsys):
     """A profile too short for the car + transient + one block (the length it needs), a record
-    above MAX_VALUES (its MiB), not a Profile, a bad start and quantity; --profile with
+    above the memory limit (its estimate), not a Profile, a bad start and quantity; --profile with
     --duration-s; a bad profile file is named by file, column and row through the command."""
     pts = _pick(points, ("C",))
     short = _random_profile(2000.0, 0.25, 1)
@@ -164,8 +163,12 @@ def test_bad_profile_runs_are_refused_with_their_sizes(flexible, points, tmp_pat
     ):
         run_profile(flexible, short, 300 / 3.6, pts)
     slow = _random_profile(20_000.0, 0.5, 1)  # 1 km/h: 72,000 s at 400 Hz, 2 points
-    assert 72_000 * 400 * 2 > MAX_VALUES
-    with pytest.raises(ValueError, match=r"samples x 2 point\(s\) at fs = 400 Hz is \d+ MiB"):
+    # run_estimate: 8 B x 2 points + 64 B per sample of 2.88e7 samples = 2.3 GB > 2 GB
+    assert simulate.run_estimate(72_000 * 400, 0, 2, 4, True)[0] > budget.max_memory_bytes()
+    with pytest.raises(
+        budget.ResourceError,
+        match=r"at v_m_s = 0.277778: needs about 2.\d GB .*samples x 2 point\(s\) at fs = 400 Hz",
+    ):
         run_profile(flexible, slow, 1 / 3.6, _pick(points, ("A", "C")))
     with pytest.raises(TypeError, match=r"profile = ndarray: expected a railride.profile.Profile"):
         run_profile(flexible, np.zeros(10), 80.0, pts)

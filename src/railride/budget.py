@@ -176,7 +176,9 @@ def format_seconds(s: float) -> str:
     return f"{s:.2g} s"
 
 
-def check(what: str, nbytes: float, seconds: float = 0.0, sizes: str = "") -> None:
+def check(
+    what: str, nbytes: float, seconds: float = 0.0, sizes: str = "", remedy: str = "reduce it"
+) -> None:
     """Refuse a computation whose estimate exceeds a limit.
 
     Parameters
@@ -189,6 +191,8 @@ def check(what: str, nbytes: float, seconds: float = 0.0, sizes: str = "") -> No
         Estimated time, s (one core, quiet machine).
     sizes : str
         The sizes behind the estimate, e.g. ``"4e+11 samples x 6 points"``.
+    remedy : str
+        What lowers the estimate, in the message (default ``"reduce it"``).
 
     Raises
     ------
@@ -200,13 +204,13 @@ def check(what: str, nbytes: float, seconds: float = 0.0, sizes: str = "") -> No
     if nbytes > cap:
         raise ResourceError(
             f"{what}: needs about {format_bytes(nbytes)} of memory{how}, above the limit of "
-            f"{format_bytes(cap)}; reduce it, or raise the limit (railride --max-memory-gb N, "
+            f"{format_bytes(cap)}; {remedy}, or raise the limit (railride --max-memory-gb N, "
             "RAILRIDE_MAX_MEMORY_GB or railride.budget.limits(max_memory_gb=...))"
         )
     cap = max_seconds()
     if seconds > cap:
         raise ResourceError(
             f"{what}: would take about {format_seconds(seconds)}{how}, above the limit of "
-            f"{format_seconds(cap)}; reduce it, or raise the limit (railride --max-minutes N, "
+            f"{format_seconds(cap)}; {remedy}, or raise the limit (railride --max-minutes N, "
             "RAILRIDE_MAX_MINUTES or railride.budget.limits(max_minutes=...))"
         )

@@ -33,6 +33,19 @@ The profile: x_m (m, uniform) and z_right_m, z_left_m (m). The spectrum CSV (Wel
 }
 
 
+def _read_as_option(read: Callable, path: str, flag: str):
+    """``read(path)``, its errors naming the option: ``record 'x.csv': ...`` becomes
+    ``--record 'x.csv': ...`` (same type, one line)."""
+    try:
+        return read(path)
+    except ValueError as exc:
+        text = str(exc)
+        word = flag.lstrip("-")
+        if not text.startswith(word + " "):
+            raise
+        raise type(exc)(f"--{text}") from None
+
+
 def _stem_path(path: str, suffix: str) -> Path:
     p = Path(path)
     return p.with_name(p.stem + suffix)
@@ -43,7 +56,11 @@ def _cmd_comfort(args) -> int:
     from .cli import write_csv_atomic
     from .io import save_figure
 
-    evaluations = records.evaluate_file(args.record, args.variant, args.periodic)
+    evaluations = _read_as_option(
+        lambda path: records.evaluate_file(path, args.variant, args.periodic),
+        args.record,
+        "--record",
+    )
     table = records.summary_table(evaluations)
     if args.out:
         write_csv_atomic(table, args.out)
@@ -79,7 +96,7 @@ def _cmd_track(args) -> int:
     from .cli import write_csv_atomic
     from .io import save_figure
 
-    prof = profile.read_profile(args.profile)
+    prof = _read_as_option(profile.read_profile, args.profile, "--profile")
     est = profile.estimate(prof, args.segment_m)
     fit = profile.fit_fra(est)
     table = profile.spectrum_table(est, fit)
@@ -211,7 +228,7 @@ def simulate_over_profile(
         For --track-km, --duration-s or --out-profile given with --profile (the record covers
         the profile, which is the input).
     """
-    from . import progress, records, simulate
+    from . import budget, progress, records, simulate
     from .cli import write_csv_atomic
     from .profile import read_profile
     from .simulate_profile import run_profile
@@ -227,20 +244,26 @@ def simulate_over_profile(
             f"--profile with --out-profile {args.out_profile!r}: the profile is the input "
             f"({args.profile!r}); --out-profile writes the rails of a synthesised run"
         )
-    prof = read_profile(args.profile)
+    prof = _read_as_option(read_profile, args.profile, "--profile")
     model = build(args)
     points = parse_points(args.points, args.points_file, model.vehicle)
     v = kmh_to_m_s(args.speed_kmh)
-    run = run_profile(
-        model,
-        prof,
-        v,
-        points,
-        quantity=args.quantity,
-        fs_min_hz=args.fs_min,
-        start=args.start or "rest",
-        progress=progress.printer("railride simulate", "samples"),
-    )
+    try:
+        run = run_profile(
+            model,
+            prof,
+            v,
+            points,
+            quantity=args.quantity,
+            fs_min_hz=args.fs_min,
+            start=args.start or "rest",
+            progress=progress.printer("railride simulate", "samples"),
+        )
+    except budget.ResourceError as exc:  # name the options the user typed
+        raise budget.ResourceError(
+            f"--profile {args.profile!r} at --speed-kmh {args.speed_kmh:g}: "
+            f"{str(exc).split(': ', 2)[-1]}"
+        ) from None
     print(
         f"# profile {args.profile}: {prof.length_m / 1000:.6g} km at {prof.dx_m:g} m, "
         f"{args.speed_kmh:g} km/h, fs = {run.fs_hz:.6g} Hz, {run.n_samples} samples x "

@@ -52,7 +52,7 @@ import numpy as np
 import pandas as pd
 
 from . import comfort
-from ._checks import check_number, check_path
+from ._checks import ParameterError, check_number, check_path
 from .weighting_filters import min_sample_rate
 
 if TYPE_CHECKING:
@@ -61,7 +61,7 @@ if TYPE_CHECKING:
 __all__ = [
     "AXES",
     "AXIS_COLUMNS",
-    "MAX_RECORD_BYTES",
+    "READ_BYTES_PER_ROW",
     "Evaluation",
     "Record",
     "blocks_table",
@@ -78,8 +78,16 @@ AXES = ("x", "y", "z")
 AXIS_COLUMNS = {"x": "accel_x_m_s2", "y": "accel_y_m_s2", "z": "accel_z_m_s2"}
 #: The vertical acceleration column of ``railride simulate``, read as z.
 SIMULATE_COLUMN = "accel_m_s2"
-#: Largest record file read (bytes on disk; a gzip file counts 4x): about 3 GB of memory.
-MAX_RECORD_BYTES = 1 << 30
+#: Memory a record holds per row while it is read and evaluated, bytes: this plus
+#: :data:`READ_BYTES_PER_COLUMN` per column of its header (measured: 139 B per row for
+#: t_s + one axis at 4 million rows, 176 B for three axes, 82 B with a point column of two
+#: points; the estimate is ~20-130 % above). The row count comes from the file's size
+#: (:mod:`railride.tablefile`); above the memory limit (:mod:`railride.budget`, 2 GB: about
+#: 12 million rows of one axis, 55 min at 4 kHz) the file is refused before it is read.
+READ_BYTES_PER_ROW = 120.0
+READ_BYTES_PER_COLUMN = 24.0
+#: Time per row to read and evaluate, s (measured ~1 us on a loaded 2-core machine).
+READ_S_PER_ROW = 1.5e-6
 #: Relative tolerance on the time step (the times are printed with 10 significant digits).
 STEP_RTOL = 1e-6
 #: History run through the filters first for ``periodic=True``, s (Wb's 0.4 Hz high-pass
@@ -156,26 +164,22 @@ class Evaluation:
 
 
 # ------------------------------------------------------------------------------ reading
-def _fail(path: Path, where: str, what: str) -> ValueError:
-    return ValueError(f"record {str(path)!r}{where}: {what}")
+def _fail(path: Path, where: str, what: str) -> ParameterError:
+    return ParameterError(f"record {str(path)!r}{where}: {what}")
 
 
 def _read_frame(path: Path) -> pd.DataFrame:
-    size = path.stat().st_size
-    gz = path.suffix.lower() == ".gz"
-    if size * (4 if gz else 1) > MAX_RECORD_BYTES:
-        raise _fail(
-            path,
-            "",
-            f"{size / 2**20:.0f} MiB on disk{' (gzip: about 4x as text)' if gz else ''} is "
-            f"more than the {MAX_RECORD_BYTES / 2**30:.0f} GiB of text read at once (about "
-            f"{3 * size * (4 if gz else 1) / 2**30:.1f} GiB of memory): split the record",
-        )
+    from . import tablefile
+
     try:
-        if gz:
-            with gzip.open(path, "rb") as handle:
-                return pd.read_csv(handle, dtype={"point": str}, engine="c", low_memory=False)
-        return pd.read_csv(path, dtype={"point": str}, engine="c", low_memory=False)
+        with tablefile.open_table(
+            path,
+            f"record {str(path)!r}",
+            READ_BYTES_PER_ROW,
+            READ_S_PER_ROW,
+            bytes_per_column=READ_BYTES_PER_COLUMN,
+        ) as handle:
+            return pd.read_csv(handle, dtype={"point": str}, engine="c", low_memory=False)
     except pd.errors.EmptyDataError:
         raise _fail(path, "", "the file is empty (expected a header with t_s)") from None
     except (OSError, EOFError, gzip.BadGzipFile) as exc:
@@ -265,7 +269,7 @@ def read_records(path: str | Path) -> list[Record]:
 
     Raises
     ------
-    ValueError
+    railride._checks.ParameterError
         Naming the file, and the column and row where there is one: a missing or unreadable
         file, no ``t_s`` or no acceleration column, a repeated column, no rows, an empty, non-
         numeric or infinite cell, times not increasing or not uniform (a gap), an empty point

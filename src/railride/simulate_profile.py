@@ -38,9 +38,11 @@ is part of the track), the record is one period in its periodic steady state, as
 
 Size
 ----
-The record is held in memory, ``n_samples x n_points`` floats; a run of more than
-:data:`MAX_VALUES` values is refused up front with its size (the recursion itself runs in
-blocks of :data:`railride.simulate.BLOCK_SAMPLES`).
+The record is held in memory, ``n_samples x n_points`` floats, with the work arrays of
+:func:`railride.simulate.run_estimate` and the profile; a run whose estimate exceeds the
+memory or time limit (:mod:`railride.budget`: 2 GB, 60 min, ``--max-memory-gb``,
+``--max-minutes``) is refused up front with the estimate (the recursion itself runs in blocks
+of :data:`railride.simulate.BLOCK_SAMPLES`, with progress).
 """
 
 from __future__ import annotations
@@ -51,15 +53,16 @@ from pathlib import Path
 
 import numpy as np
 
+from . import budget
 from . import simulate as sim
 from .model import Model
 from .parameters import FloorPoint
 from .profile import Profile
 
-__all__ = ["MAX_VALUES", "profile_of_run", "profile_sample_rate", "run_profile"]
+__all__ = ["PROFILE_BYTES_PER_SAMPLE", "profile_of_run", "profile_sample_rate", "run_profile"]
 
-#: Largest record (samples x points) a run over a profile may hold: 50 million floats, 400 MB.
-MAX_VALUES = 50_000_000
+#: Memory of the profile itself during a run, bytes per profile sample (x, two rails).
+PROFILE_BYTES_PER_SAMPLE = 24
 
 #: Tolerance (m) within which a wheelset offset counts as a whole number of steps.
 OFFSET_ATOL_M = 1e-9
@@ -149,9 +152,10 @@ def run_profile(
     TypeError
         For a profile that is not a Profile.
     ValueError
-        For an unknown quantity or start, a profile shorter
-        than the car plus its start-up transient and one 5 s block, or a record above
-        :data:`MAX_VALUES` values.
+        For an unknown quantity or start, or a profile shorter than the car plus its
+        start-up transient and one 5 s block.
+    railride.budget.ResourceError
+        For a run whose estimate exceeds the memory or time limit, before it is allocated.
     """
     if not isinstance(profile, Profile):
         raise TypeError(
@@ -191,16 +195,18 @@ def run_profile(
                 f"({n_discard / fs:.3g} s) and one 5 s block need "
                 f"{span + (need - 1) * profile.dx_m / j:.6g} m"
             )
-    if total * len(names) > MAX_VALUES:
-        raise ValueError(
-            f"{where}: {total} samples x {len(names)} point(s) at fs = {fs:.6g} Hz is "
-            f"{total * len(names) * 8 / 2**20:.0f} MiB, above the {MAX_VALUES * 8 / 2**20:.0f} "
-            "MiB a run holds: fewer points, a higher speed, a lower --fs-min or a shorter profile"
-        )
+    n_w = offsets.size
+    nbytes, seconds = sim.run_estimate(total - n_discard, n_discard, len(names), n_w, integer)
+    budget.check(
+        f"{where} at v_m_s = {v:.6g}",
+        nbytes + PROFILE_BYTES_PER_SAMPLE * n_p,
+        seconds,
+        f"{total} samples x {len(names)} point(s) at fs = {fs:.6g} Hz",
+        "fewer points, a higher speed, a lower fs_min_hz (--fs-min) or a shorter profile",
+    )
 
     g = modal.output_matrix(sim.acceleration_rows(model, rows))
     rails = (profile.z_right_m, profile.z_left_m)
-    n_w = offsets.size
 
     def block_inputs(k0: int, k1: int) -> np.ndarray:
         m = np.arange(k0, k1)[:, None] + offsets[None, :]  # contact positions in time steps
