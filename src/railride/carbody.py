@@ -42,9 +42,10 @@ def check_extras(vehicle: Vehicle) -> tuple:
     ------
     ParameterError
         A mode set that is not a ModeSet or comes with analytic modes; equipment that is not a
-        sequence of Equipment, has a duplicate name or hangs off the floor.
+        sequence of Equipment (at most ``railride.equipment.MAX_BODIES``), has a duplicate
+        name or hangs off the floor.
     """
-    from .equipment import Equipment
+    from .equipment import MAX_BODIES, Equipment
     from .modeset import ModeSet
 
     src = vehicle.source
@@ -61,6 +62,10 @@ def check_extras(vehicle: Vehicle) -> tuple:
     equipment = vehicle.equipment
     if isinstance(equipment, (str, bytes)) or not isinstance(equipment, (tuple, list)):
         raise _fail(src, "equipment", equipment, "a tuple of Equipment")
+    if len(equipment) > MAX_BODIES:
+        raise _fail(
+            src, "equipment", f"{len(equipment)} bodies", f"at most {MAX_BODIES} (each a DOF)"
+        )
     seen = set()
     for e in equipment:
         if not isinstance(e, Equipment):

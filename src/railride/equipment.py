@@ -26,10 +26,24 @@ from ._checks import ParameterError, check_path
 if TYPE_CHECKING:
     from .parameters import Vehicle
 
-__all__ = ["COLUMNS", "Equipment", "den_hartog", "load_equipment", "mount_for"]
+__all__ = [
+    "COLUMNS",
+    "MAX_BODIES",
+    "MAX_FILE_BYTES",
+    "Equipment",
+    "den_hartog",
+    "load_equipment",
+    "mount_for",
+]
 
 #: Columns of an equipment file.
 COLUMNS = ("name", "x_m", "y_m", "mass_kg", "k_n_m", "c_ns_m")
+#: Bodies of an equipment file at most: each is a DOF of the model, as a flexible mode is
+#: (:data:`railride.modeset.MAX_MODES`, 500: the eigen-solve grows as the cube of the DOFs).
+MAX_BODIES = 500
+#: Size of an equipment file at most, bytes (500 rows of ~60 bytes are 30 kB), checked before
+#: reading: a large file given by mistake (a record, a mode set) is refused at once.
+MAX_FILE_BYTES = 1 << 20
 
 _NAME = re.compile(r"^[A-Za-z0-9_]+$")
 
@@ -181,7 +195,8 @@ def load_equipment(path: str | Path, vehicle: Vehicle | None = None) -> tuple[Eq
     ------
     ParameterError
         Naming the file, the row and the column of the first problem (missing file or
-        column, no rows, non-numeric or out-of-range value, duplicate name, off the floor).
+        column, no rows, non-numeric or out-of-range value, duplicate name, off the floor), or
+        a file above :data:`MAX_FILE_BYTES` or with more than :data:`MAX_BODIES` rows.
     """
     import pandas as pd
 
@@ -189,6 +204,12 @@ def load_equipment(path: str | Path, vehicle: Vehicle | None = None) -> tuple[Eq
     if not path.is_file():
         raise ParameterError(
             f"{path}: file not found (an equipment CSV with columns {list(COLUMNS)})"
+        )
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise ParameterError(
+            f"{path}: {size / 2**20:.3g} MiB: expected an equipment file of at most "
+            f"{MAX_FILE_BYTES / 2**20:.0f} MiB ({MAX_BODIES} bodies, one row each)"
         )
     try:
         t = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
@@ -202,6 +223,11 @@ def load_equipment(path: str | Path, vehicle: Vehicle | None = None) -> tuple[Eq
         )
     if t.empty:
         raise ParameterError(f"{path}: no rows (one row per body, columns {list(COLUMNS)})")
+    if len(t) > MAX_BODIES:
+        raise ParameterError(
+            f"{path}: {len(t)} bodies: expected at most {MAX_BODIES} (each is a DOF of the "
+            "model, like a flexible mode; a car carries tens of under-floor bodies)"
+        )
     out: list[Equipment] = []
     for i, row in t.iterrows():
         where = f"{path}: row {i + 2}"

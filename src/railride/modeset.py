@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, NamedTuple
@@ -47,6 +48,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import progress
 from ._checks import ParameterError, check_path
 
 if TYPE_CHECKING:
@@ -77,9 +79,20 @@ RIGID_BODY_HZ = 0.5
 #: the cube of the DOFs (500 modes: about 1 s; ride comfort needs the modes below ~100 Hz).
 MAX_MODES = 500
 
-#: Size of a mode-set file at most, bytes: the readers hold the whole table in memory, about
-#: ten times the file for the CSV (256 MiB: ~4 million rows of shapes).
+#: Size of a mode-set file at most, bytes, refused before reading by both readers. Within it
+#: the memory estimate decides (:mod:`railride.budget`, 2 GB): the CSV reader holds
+#: :data:`CSV_BYTES_PER_ROW` per row (text cells), so a CSV of more than about 3.3 million rows
+#: (~200 MB) is refused with its estimate; a UFF file costs :data:`UFF_BYTES_PER_BYTE`.
 MAX_FILE_BYTES = 256 * 2**20
+#: Memory of the CSV reader per row, bytes (measured: 520 B per row of 59 bytes at 1 million
+#: rows, 10 modes x 100,000 nodes; the estimate is 15 % above).
+CSV_BYTES_PER_ROW = 600.0
+#: Time of the CSV reader per row, s (measured 9.4 us per row on a loaded 2-core machine).
+CSV_S_PER_ROW = 1e-5
+#: Memory of the UFF reader (pyuff) per byte of file (measured 3.1 at 12.5 MB) and its time,
+#: s per byte (measured 0.25 us).
+UFF_BYTES_PER_BYTE = 4.0
+UFF_S_PER_BYTE = 3e-7
 
 #: Columns of the tidy CSV layout, one row per (mode, node).
 CSV_COLUMNS = ("mode", "f_hz", "zeta", "modal_mass", "node", "x_m", "y_m", "w")
@@ -232,8 +245,13 @@ class ModeSet:
 
     def _simplex(self, x_m: float, y_m: float, what: str) -> tuple[np.ndarray, np.ndarray]:
         p = np.array([float(x_m), float(y_m)])
+        lo, hi = self.node_xy_m.min(axis=0), self.node_xy_m.max(axis=0)
+        pad = 1e-9 * (1.0 + np.abs(lo) + np.abs(hi))
         tri = self._tri
-        s = int(tri.find_simplex(p, tol=1e-9))
+        # outside the bounding box: outside the hull, without find_simplex's search over every
+        # simplex (seconds for 10^5 nodes)
+        outside = bool(np.any(p < lo - pad) or np.any(p > hi + pad))
+        s = -1 if outside else int(tri.find_simplex(p, tol=1e-9))
         if s < 0:
             raise ParameterError(
                 f"{what} (x = {p[0]:g}, y = {p[1]:g} m) lies outside the node cloud of "
@@ -445,6 +463,19 @@ def _from_table(source, names, f, zeta, mass, ids, xy, shapes, rigid_hz) -> Mode
     )
 
 
+def _check_file_size(path: Path) -> int:
+    """The file's size, bytes; above :data:`MAX_FILE_BYTES` refused before reading."""
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise ParameterError(
+            f"{path}: {size / 2**20:.0f} MiB: expected a mode set of at most "
+            f"{MAX_FILE_BYTES / 2**20:.0f} MiB (reading holds the table in memory: "
+            f"~{CSV_BYTES_PER_ROW * size / 60 / 1e9:.1f} GB for the CSV at ~60 bytes per row); "
+            "export the floor nodes only and the modes below about 100 Hz"
+        )
+    return size
+
+
 # ---------------------------------------------------------------------------- CSV
 def read_mode_csv(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
     """Read the tidy CSV layout: one row per (mode, node), columns :data:`CSV_COLUMNS`.
@@ -473,11 +504,23 @@ def read_mode_csv(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
     """
     import pandas as pd
 
+    from . import budget, tablefile
+
     path = check_path("modes", path)
     if not path.is_file():
         raise ParameterError(f"{path}: file not found")
+    _check_file_size(path)
     try:
-        t = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+        with tablefile.open_table(
+            path,
+            f"modes {str(path)!r}",
+            CSV_BYTES_PER_ROW,
+            CSV_S_PER_ROW,
+            remedy="export the floor nodes only and the modes below about 100 Hz",
+        ) as handle:
+            t = pd.read_csv(handle, dtype=str, keep_default_na=False, skipinitialspace=True)
+    except budget.ResourceError:
+        raise
     except (ValueError, OSError, UnicodeDecodeError, pd.errors.EmptyDataError) as exc:
         raise ParameterError(f"{path}: not a readable CSV table ({exc})") from None
     t.columns = [str(c).strip() for c in t.columns]
@@ -610,9 +653,26 @@ def read_mode_uff(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
         Naming the file, the mode and the node of the first problem (unreadable file, no
         nodes or modes, a dataset 55 that is not a real normal mode, a node without position).
     """
+    from . import budget
+
     path = check_path("modes", path)
     if not path.is_file():
         raise ParameterError(f"{path}: file not found")
+    size = _check_file_size(path)
+    seconds = UFF_S_PER_BYTE * size
+    budget.check(
+        f"modes {str(path)!r}",
+        UFF_BYTES_PER_BYTE * size,
+        seconds,
+        f"{budget.format_bytes(size)} of UFF",
+        "export the floor nodes only and the modes below about 100 Hz",
+    )
+    if seconds > 2.0 and progress.enabled():
+        print(
+            f"modes {str(path)!r}: reading {budget.format_bytes(size)} of UFF (about "
+            f"{budget.format_seconds(seconds)})",
+            file=sys.stderr,
+        )
     import pyuff
 
     try:
@@ -773,14 +833,8 @@ def load_mode_set(path: str | Path, rigid_hz: float = RIGID_BODY_HZ) -> ModeSet:
         A file above :data:`MAX_FILE_BYTES` (before reading it), or the reader's errors.
     """
     path = check_path("modes", path)
-    size = path.stat().st_size if path.is_file() else 0
-    if size > MAX_FILE_BYTES:
-        raise ParameterError(
-            f"{path}: {size / 2**20:.0f} MiB: expected a mode set of at most "
-            f"{MAX_FILE_BYTES / 2**20:.0f} MiB (reading holds the table in memory, about ten "
-            f"times the file for the CSV: ~{10 * size / 2**30:.1f} GiB); export the floor nodes "
-            "only and the modes below about 100 Hz"
-        )
+    if path.is_file():
+        _check_file_size(path)
     uff = path.suffix.lower() in _UFF_SUFFIXES
     if not uff and path.is_file():
         with path.open(encoding="utf-8", errors="replace") as fh:

@@ -727,10 +727,23 @@ def moved_points(
 
 
 # ---------------------------------------------------------------------------- loading
+#: Size of a vehicle, analytic modes or floor-points table at most, bytes (the shipped ones
+#: are 0.4-2 kB): a large file given by mistake (a record, a profile) is refused before it is
+#: read instead of being parsed for seconds to say a column is missing.
+MAX_TABLE_BYTES = 1 << 20
+
+
 def _read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
     if not path.is_file():
         what = "is a directory, not a file" if path.is_dir() else "file not found"
         raise ParameterError(f"{path}: {what}")
+    size = path.stat().st_size
+    if size > MAX_TABLE_BYTES:
+        raise ParameterError(
+            f"{path}: {size / 2**20:.3g} MiB: expected a table of columns {list(required)} of "
+            f"at most {MAX_TABLE_BYTES / 2**20:.0f} MiB (is it the right file? a mode set of "
+            "nodes and shapes is a CSV with columns node and w, or UFF)"
+        )
     try:
         table = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
     except pd.errors.EmptyDataError:

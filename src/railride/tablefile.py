@@ -148,6 +148,7 @@ def open_table(
     seconds_per_row: float = 0.0,
     extra_bytes: float = 0.0,
     bytes_per_column: float = 0.0,
+    remedy: str = "split the file",
 ) -> Iterator[io.BufferedReader]:
     """Open a text table (plain or gzip) for reading within the memory limit.
 
@@ -166,6 +167,8 @@ def open_table(
     bytes_per_column : float
         Memory per row and column of the header (its first line), bytes: added to
         ``bytes_per_row``.
+    remedy : str
+        What makes the file smaller, in the message.
 
     Yields
     ------
@@ -182,7 +185,7 @@ def open_table(
     bytes_per_row = bytes_per_row + bytes_per_column * size.columns
     nbytes = extra_bytes + size.rows * bytes_per_row
     seconds = size.rows * seconds_per_row
-    budget.check(what, nbytes, seconds, size.describe(), "split the file")
+    budget.check(what, nbytes, seconds, size.describe(), remedy)
     allowed = (budget.max_memory_bytes() - extra_bytes) / bytes_per_row * size.row_bytes
 
     def refuse(count: int) -> budget.ResourceError:
