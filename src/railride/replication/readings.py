@@ -45,7 +45,7 @@ import numpy as np
 
 from .. import comfort
 from .. import track as trk
-from .._checks import ParameterError, check_instance, check_number
+from .._checks import ParameterError, ParameterTypeError, check_instance, check_number
 from ..grid import FrequencyGrid
 from ..parameters import FloorPoint, Vehicle, with_overrides
 from .context import V_WORST
@@ -594,40 +594,40 @@ def parse_reading(spec: object, key: str = "reading") -> Reading | None:
 
     Raises
     ------
-    ValueError
-        For an unknown word, factor or level (the message names ``key``, the factor, the value
+    railride._checks.ParameterError
+        (a ``ValueError``) For an unknown word, factor or level (the message names ``key``, the factor, the value
         and the valid choices).
-    TypeError
-        If ``spec`` is neither None, a string nor a mapping, or a level is not a string or number.
+    railride._checks.ParameterTypeError
+        (a ``TypeError``) If ``spec`` is neither None, a string nor a mapping, or a level is not a string or number.
     """
     if spec is None:
         return None
     if isinstance(spec, str):
         named = {"default": DEFAULT_READING, "pipeline": PIPELINE_READING}
         if spec not in named:
-            raise ValueError(
+            raise ParameterError(
                 f"{key} = {spec!r}: expected 'default', 'pipeline' or a mapping of factors "
                 f"({', '.join(FACTORS)}) to levels"
             )
         return named[spec]
     if not isinstance(spec, dict):
-        raise TypeError(
+        raise ParameterTypeError(
             f"{key} = {spec!r}: expected null, 'default', 'pipeline' or a mapping of factors to "
             f"levels, not {type(spec).__name__}"
         )
     levels = PIPELINE_READING.as_dict()
     for factor, level in spec.items():
         if factor not in FACTORS:
-            raise ValueError(
+            raise ParameterError(
                 f"{key}.{factor}: unknown factor; expected one of {', '.join(FACTORS)}"
             )
         if isinstance(level, bool) or not isinstance(level, (str, int, float)):
-            raise TypeError(
+            raise ParameterTypeError(
                 f"{key}.{factor} = {level!r}: expected a level name, one of {FACTORS[factor]}"
             )
         text = level if isinstance(level, str) else f"{level:g}"
         if text not in FACTORS[factor]:
-            raise ValueError(
+            raise ParameterError(
                 f"{key}.{factor} = {level!r}: expected one of {', '.join(FACTORS[factor])}"
             )
         levels[factor] = text

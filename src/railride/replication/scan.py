@@ -19,7 +19,16 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
+from .. import budget
 from .. import track as trk
+from .._checks import (
+    ParameterError,
+    ParameterTypeError,
+    check_array_1d,
+    check_instance,
+    check_number,
+    check_path,
+)
 from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
 from .claims import judge, load_claims, paper_values
@@ -83,6 +92,7 @@ class ReadingContext(ClaimContext):
     """
 
     def __init__(self, bank: Bank, reading: Reading, speeds_m_s: np.ndarray | None = None):
+        _check_bank_reading(bank, reading)
         self.bank = bank
         self.reading = reading
         self._vehicle = bank.reading_vehicle(reading)
@@ -123,7 +133,8 @@ class ReadingContext(ClaimContext):
         y_m : float
             Lateral position of the side-wall points, m (the sign of each point kept).
         """
-        self._y_override = float(y_m)
+        y_m = check_number("y_m", y_m, 0.0, self._vehicle.width / 2, "m")
+        self._y_override = y_m
         self._points = {
             k: replace(p, y_m=math.copysign(float(y_m), p.y_m)) if p.y_m != 0 else p
             for k, p in self._points.items()
@@ -260,6 +271,25 @@ class ReadingContext(ClaimContext):
 
 
 # ---------------------------------------------------------------------------- the scan
+def _check_bank_reading(bank: object, reading: object) -> None:
+    """Typed errors for a bank or reading of the wrong kind (not AttributeError later)."""
+    check_instance("bank", bank, Bank, "a railride.replication.bank.Bank (Bank.from_files())")
+    check_instance(
+        "reading",
+        reading,
+        Reading,
+        "a railride.replication.readings.Reading (e.g. parse_reading({...}) or Reading())",
+    )
+
+
+#: Time of :func:`y_scan` per side-wall position, s: every claim evaluated again, measured
+#: 3.4 s on a loaded 2-core machine (with ``deps`` only the claims that read a side-wall
+#: point move, so this is an upper bound).
+Y_SCAN_S_PER_VALUE = 4.0
+#: Memory of a scan table read by :func:`read_scan`, bytes per row and column (text cells).
+SCAN_BYTES_PER_CELL = 80.0
+
+
 def _fmt(value) -> str:
     if isinstance(value, (list, tuple, np.ndarray)):
         return ";".join(f"{x:.6g}" for x in value)
@@ -292,6 +322,11 @@ def evaluate_reading(
     table (or its parsed list); with ``memo``, a claim is computed once per distinct
     combination of the factor levels it depends on (``_DEPENDS``)."""
     ctx = ctx or ReadingContext(bank, reading)
+    if not isinstance(claims, (pd.DataFrame, list)):
+        raise ParameterTypeError(
+            f"claims = {claims!r}: expected the claims table (load_claims()), not "
+            f"{type(claims).__name__}"
+        )
     items = _claim_list(claims) if isinstance(claims, pd.DataFrame) else claims
     levels = reading.as_dict()
     rows = []
@@ -348,9 +383,14 @@ def scan(
         Tidy: one column per factor, then ``reading`` (its position in ``readings``), ``id``,
         ``role``, ``value``, ``pass`` and ``error`` (:func:`railride.replication.claims.judge`).
     """
-    bank = bank or Bank.from_files()
+    bank = Bank.from_files() if bank is None else bank
     claims = load_claims() if claims is None else claims
+    check_instance("claims", claims, pd.DataFrame, "the claims table (load_claims())")
     readings = all_readings() if readings is None else list(readings)
+    for k, r in enumerate(readings):
+        _check_bank_reading(bank, r) if k == 0 else check_instance(
+            f"readings[{k}]", r, Reading, "a railride.replication.readings.Reading"
+        )
     memo = _Memo() if memo is None else memo
     items = _claim_list(claims)
     role = dict(zip(claims["id"], claims["role"]))
@@ -387,8 +427,23 @@ def read_scan(path: str | Path) -> pd.DataFrame:
     railride._checks.ParameterError
         For a CSV that is not a scan (a vehicle file, say): the missing columns named.
     """
-    frame = pd.read_csv(path, dtype={f: str for f in FACTORS}, keep_default_na=False)
-    _check_scan(frame, f"read_scan({str(path)!r})")
+    from .. import tablefile
+
+    path = check_path("path", path)
+    where = f"read_scan({str(path)!r})"
+    if not path.is_file():
+        what = "is a directory, not a file" if path.is_dir() else "no such file"
+        raise ParameterError(f"{where}: {what}")
+    try:
+        with tablefile.open_table(path, where, 0.0, bytes_per_column=SCAN_BYTES_PER_CELL) as fh:
+            frame = pd.read_csv(fh, dtype={f: str for f in FACTORS}, keep_default_na=False)
+    except pd.errors.EmptyDataError:
+        raise ParameterError(f"{where}: the file is empty (expected a scan table)") from None
+    except (OSError, EOFError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise ParameterError(
+            f"{where}: not a readable CSV table ({type(exc).__name__}: {' '.join(str(exc).split())})"
+        ) from None
+    _check_scan(frame, where)
     return frame
 
 
@@ -409,6 +464,7 @@ def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
     DataFrame
         Columns ``id, role, verdict, passes, readings, necessary, exactly``.
     """
+    _check_scan(scan_frame, "scan_frame")
     rows = []
     for cid, part in scan_frame.groupby("id", sort=False):
         ok = part["pass"].to_numpy(bool)
@@ -447,6 +503,7 @@ def y_scan(
     claims: pd.DataFrame,
     y_values_m: Sequence[float],
     deps: dict[str, tuple[str, ...]] | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
     """Every claim at one reading with the side-wall points at each of ``y_values_m``.
 
@@ -464,12 +521,31 @@ def y_scan(
         Per claim, the factors its value depends on (the level scan's memo): a claim that
         does not depend on ``y_side_m`` (it reads no side-wall point) is computed once and its
         row repeated at every y.
+    progress : callable(done, total), optional
+        Called after every y (:mod:`railride.progress`).
 
     Returns
     -------
     DataFrame
         Columns ``y_m, id, role, value, pass, error``.
+
+    Raises
+    ------
+    railride._checks.ParameterError
+        A bank, reading or claims table of the wrong type (:class:`ParameterTypeError`), a y
+        outside ``0 <= y <= width/2`` of the reading's car, or more values than the time limit
+        allows (:class:`railride.budget.ResourceError`, :data:`Y_SCAN_S_PER_VALUE` each).
     """
+    _check_bank_reading(bank, reading)
+    check_instance("claims", claims, pd.DataFrame, "the claims table (load_claims())")
+    half = bank.reading_vehicle(reading).width / 2
+    ys = check_array_1d("y_values_m", y_values_m, 0.0, half, "m")
+    budget.check(
+        f"y_values_m ({ys.size} values)",
+        0.0,
+        Y_SCAN_S_PER_VALUE * ys.size,
+        f"{ys.size} side-wall positions x the claims that read them",
+    )
     role = dict(zip(claims["id"], claims["role"]))
     items = _claim_list(claims)
     free = {cid for cid, *_ in items if deps is not None and "y_side_m" not in deps.get(cid, ())}
@@ -482,13 +558,15 @@ def y_scan(
             once[row["id"]] = row
     moving = [it for it in items if it[0] not in free]
     recs = []
-    for y in y_values_m:
+    for y in ys:
         ctx = ReadingContext(bank, reading)
         ctx.set_side_wall_y(float(y))
         rows = {r["id"]: r for r in evaluate_reading(bank, reading, moving, None, ctx)}
         for cid, *_ in items:
             row = once[cid] if cid in free else rows[cid]
             recs.append({"y_m": float(y), "role": role[cid], **row})
+        if progress is not None:
+            progress(len(recs) // max(len(items), 1), ys.size)
     return pd.DataFrame(recs)[["y_m", "id", "role", "value", "pass", "error"]]
 
 
