@@ -32,6 +32,8 @@ __all__ = ["HEAD_BYTES", "MAX_HEADER_BYTES", "TableSize", "open_table", "table_s
 HEAD_BYTES = 1 << 16
 #: Longest first line (header) accepted, bytes.
 MAX_HEADER_BYTES = HEAD_BYTES
+#: Largest expansion deflate can reach (about 1032:1): a trailer claiming more is not one.
+MAX_DEFLATE_RATIO = 1032
 #: Estimated reads longer than this (s) print one line saying what is read and how long it takes.
 ANNOUNCE_S = 2.0
 
@@ -42,7 +44,8 @@ class TableSize:
     Attributes
     ----------
     text_bytes : float
-        Text bytes (the file's size; for gzip the trailer's size, or 4x the file if larger).
+        Text bytes (the file's size; for gzip the trailer's size, or 4x the file if larger; a
+        trailer above :data:`MAX_DEFLATE_RATIO` times the file is ignored).
     row_bytes : float
         Mean bytes per line of the first :data:`HEAD_BYTES`.
     rows : float
@@ -99,6 +102,8 @@ def table_size(path: Path, what: str) -> TableSize:
                 fh.seek(max(size - 4, 0))
                 tail = fh.read(4)
             isize = struct.unpack("<I", tail)[0] if len(tail) == 4 else 0
+            if isize > MAX_DEFLATE_RATIO * size:  # not a trailer (a truncated file)
+                isize = 0
             text = max(float(isize), 4.0 * size)
             with gzip.open(path, "rb") as fh:
                 head = fh.read(HEAD_BYTES)
