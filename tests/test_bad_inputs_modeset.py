@@ -251,7 +251,9 @@ def test_sizes_are_refused_up_front(tmp_path, good, vehicle):
     big = tmp_path / "huge.csv"
     with big.open("wb") as fh:  # a sparse file: no disk used, nothing read
         fh.truncate(MAX_FILE_BYTES + 1)
-    with pytest.raises(ParameterError, match=r"huge.csv: 256 MiB: expected a mode set of at most"):
+    with pytest.raises(
+        ParameterError, match=r"huge.csv: 268,435,457 bytes: expected a mode set of at most"
+    ):
         load_mode_set(big)
 
     n = MAX_MODES + 1

@@ -208,8 +208,8 @@ def load_equipment(path: str | Path, vehicle: Vehicle | None = None) -> tuple[Eq
     size = path.stat().st_size
     if size > MAX_FILE_BYTES:
         raise ParameterError(
-            f"{path}: {size / 2**20:.3g} MiB: expected an equipment file of at most "
-            f"{MAX_FILE_BYTES / 2**20:.0f} MiB ({MAX_BODIES} bodies, one row each)"
+            f"{path}: {size:,} bytes: expected an equipment file of at most "
+            f"{MAX_FILE_BYTES:,} bytes ({MAX_BODIES} bodies, one row each)"
         )
     try:
         t = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)

@@ -468,9 +468,8 @@ def _check_file_size(path: Path) -> int:
     size = path.stat().st_size
     if size > MAX_FILE_BYTES:
         raise ParameterError(
-            f"{path}: {size / 2**20:.0f} MiB: expected a mode set of at most "
-            f"{MAX_FILE_BYTES / 2**20:.0f} MiB (reading holds the table in memory: "
-            f"~{CSV_BYTES_PER_ROW * size / 60 / 1e9:.1f} GB for the CSV at ~60 bytes per row); "
+            f"{path}: {size:,} bytes: expected a mode set of at most {MAX_FILE_BYTES:,} bytes "
+            f"({MAX_FILE_BYTES / 2**20:.0f} MiB; the readers hold the whole table in memory); "
             "export the floor nodes only and the modes below about 100 Hz"
         )
     return size

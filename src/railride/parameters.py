@@ -740,8 +740,8 @@ def _read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
     size = path.stat().st_size
     if size > MAX_TABLE_BYTES:
         raise ParameterError(
-            f"{path}: {size / 2**20:.3g} MiB: expected a table of columns {list(required)} of "
-            f"at most {MAX_TABLE_BYTES / 2**20:.0f} MiB (is it the right file? a mode set of "
+            f"{path}: {size:,} bytes: expected a table of columns {list(required)} of at "
+            f"most {MAX_TABLE_BYTES:,} bytes (is it the right file? a mode set of "
             "nodes and shapes is a CSV with columns node and w, or UFF)"
         )
     try:
