@@ -265,3 +265,60 @@ def test_simulate_profile_names_the_option_for_a_bad_file(tmp_path, capsys):
     argv = ["--max-memory-gb", "0.01", "simulate", "--vehicle", str(VEHICLE_CSV)]
     argv += ["--speed-kmh", "300", "--profile", str(path), "--out", str(tmp_path / "out.csv")]
     _refused(capsys, argv, f"--profile '{path}': needs about", tmp_path=tmp_path)
+
+
+# ------------------------------------------------------------------------------- outputs
+@pytest.mark.parametrize(
+    ("command", "words"),
+    [
+        (
+            ["comfort", "--record", "{r}", "--out", "{r}"],
+            ["--out '{r}': the same file as --record"],
+        ),
+        (
+            ["track", "--profile", "{p}", "--out", "{p}"],
+            ["--out '{p}': the same file as --profile"],
+        ),
+        (
+            [
+                "simulate",
+                "--vehicle",
+                "{v}",
+                "--speed-kmh",
+                "300",
+                "--profile",
+                "{p}",
+                "--out",
+                "{p}",
+            ],
+            ["--out '{p}': the same file as --profile", "replace that input"],
+        ),
+        (
+            ["comfort", "--record", "{r}", "--out", "{o}", "--out-blocks", "{o}"],
+            ["--out-blocks '{o}': the same file as --out: both would write it"],
+        ),
+        (
+            ["comfort", "--record", "{r}", "--out-figure", "{d}/out.txt"],
+            ["--out-figure '{d}/out.txt': unknown figure format '.txt'", ".png"],
+        ),
+        (
+            ["track", "--profile", "{p}", "--out", "{o}", "--out-figure", "{d}/out"],
+            ["--out-figure '{d}/out': unknown figure format '(no suffix)'"],
+        ),
+    ],
+    ids=["record", "profile", "simulate profile", "two outputs", "figure .txt", "figure no suffix"],
+)
+def test_outputs_that_would_overwrite_an_input_or_each_other_are_refused_first(
+    tmp_path, capsys, command, words
+):
+    """Before: `comfort --record r.csv --out r.csv` replaced the record with its indices (rc 0),
+    `simulate --profile p.csv --out p.csv` the profile; a figure's format was refused after
+    the computation. Now refused before anything is read, the inputs unchanged."""
+    r, p = tmp_path / "rec.csv", tmp_path / "prof.csv"
+    r.write_text(_record_text())
+    p.write_text(_profile_text())
+    before = (r.read_bytes(), p.read_bytes())
+    names = {"r": r, "p": p, "v": VEHICLE_CSV, "o": tmp_path / "out.csv", "d": tmp_path}
+    argv = [a.format(**names) for a in command]
+    _refused(capsys, argv, *(w.format(**names) for w in words), tmp_path=tmp_path)
+    assert (r.read_bytes(), p.read_bytes()) == before

@@ -1053,11 +1053,45 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Input-file options (dests): an output option naming the same file would overwrite it.
+INPUT_DESTS = ("record", "profile", "vehicle", "modes", "equipment", "points_file", "spectrum")
+#: Figure formats ``save_figure`` writes (matplotlib's, without importing it).
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif")
+FIGURE_SUFFIXES += (".tiff", ".webp", ".gif", ".avif", ".pgf", ".raw", ".rgba")
+
+
 def _check_outputs(args) -> None:
-    """Every output-path option (dest ``out``, ``csv``, ``out_*``) checked before computing."""
-    for dest, value in vars(args).items():
+    """Every output-path option (dest ``out``, ``csv``, ``out_*``) checked before computing:
+    writable, not one of the inputs nor another output, a figure's format known."""
+    options = vars(args)
+    seen: dict[str, str] = {}
+    for dest in INPUT_DESTS:
+        value = options.get(dest)
+        if isinstance(value, (str, Path)) and Path(value).is_file():
+            seen[os.path.realpath(value)] = dest
+    for dest, value in options.items():
         if (dest in OUTPUT_DESTS or dest.startswith("out_")) and isinstance(value, (str, Path)):
             io.check_target(value)
+            flag = "--" + dest.replace("_", "-")
+            real = os.path.realpath(value)
+            if real in seen:
+                other = "--" + seen[real].replace("_", "-")
+                why = (
+                    "writing it would replace that input"
+                    if seen[real] in INPUT_DESTS
+                    else "both would write it"
+                )
+                raise io.OutputError(
+                    f"{flag} {str(value)!r}: the same file as {other}: {why}; give another "
+                    "file name"
+                )
+            seen[real] = dest
+            if "figure" in dest and Path(value).suffix.lower() not in FIGURE_SUFFIXES:
+                raise io.OutputError(
+                    f"{flag} {str(value)!r}: unknown figure format "
+                    f"{Path(value).suffix or '(no suffix)'!r}; expected one of "
+                    f"{', '.join(FIGURE_SUFFIXES)}"
+                )
 
 
 def _one_line(exc: BaseException) -> str:
