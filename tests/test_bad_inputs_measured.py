@@ -220,8 +220,8 @@ def test_library_readers_raise_typed_errors(tmp_path):
         ("0", ["--segment-m = 0", "0 < value <= 100000 m"]),
         ("-5", ["--segment-m", "-5"]),
         ("nan", ["--segment-m", "nan"]),
-        ("99999", ["segment_m = 99999.0", "16 to 8192 samples", "4 to 2048 m"]),
-        ("1", ["segment_m = 1.0", "16 to 8192 samples"]),
+        ("99999", ["--segment-m = 99999.0", "16 to 8192 samples", "4 to 2048 m"]),
+        ("1", ["--segment-m = 1.0", "16 to 8192 samples"]),
     ],
 )
 def test_track_segment_out_of_range(tmp_path, capsys, value, words):
@@ -257,6 +257,16 @@ def test_simulate_profile_runs_above_the_limit_are_refused_before_running(
     argv += ["--profile", str(path), *options, "--out", str(tmp_path / "out.csv")]
     _refused(capsys, argv, f"--profile '{path}'", *words, "above the limit of 100 MB")
     assert not (tmp_path / "out.csv").exists()
+
+
+def test_simulate_profile_too_short_names_the_option(tmp_path, capsys):
+    path = tmp_path / "p.csv"
+    path.write_text(_profile_text(8192))  # 2 km; from rest at 300 km/h needs 3.8 km
+    argv = ["simulate", "--vehicle", str(VEHICLE_CSV), "--speed-kmh", "300"]
+    argv += ["--profile", str(path), "--out", str(tmp_path / "out.csv")]
+    _refused(
+        capsys, argv, f"--profile '{path}': 2048 m is too short", "need 3785", tmp_path=tmp_path
+    )
 
 
 def test_simulate_profile_names_the_option_for_a_bad_file(tmp_path, capsys):

@@ -97,7 +97,13 @@ def _cmd_track(args) -> int:
     from .io import save_figure
 
     prof = _read_as_option(profile.read_profile, args.profile, "--profile")
-    est = profile.estimate(prof, args.segment_m)
+    try:
+        est = profile.estimate(prof, args.segment_m)
+    except ValueError as exc:  # name the option the user typed
+        text = str(exc)
+        if not text.startswith("segment_m = "):
+            raise
+        raise type(exc)("--segment-m = " + text.split(" = ", 1)[1]) from None
     fit = profile.fit_fra(est)
     table = profile.spectrum_table(est, fit)
     write_csv_atomic(table, args.out)
@@ -264,6 +270,11 @@ def simulate_over_profile(
             f"--profile {args.profile!r} at --speed-kmh {args.speed_kmh:g}: "
             f"{str(exc).split(': ', 2)[-1]}"
         ) from None
+    except ValueError as exc:  # "profile <file>: too short ..." names the option
+        text = str(exc)
+        if not text.startswith("profile "):
+            raise
+        raise type(exc)(f"--profile {args.profile!r}: {text.split(': ', 1)[1]}") from None
     print(
         f"# profile {args.profile}: {prof.length_m / 1000:.6g} km at {prof.dx_m:g} m, "
         f"{args.speed_kmh:g} km/h, fs = {run.fs_hz:.6g} Hz, {run.n_samples} samples x "
