@@ -100,10 +100,19 @@ def test_values_out_of_range_are_refused_naming_the_limit(bank, claims):
         S.verdict_classes(pd.DataFrame())
 
 
-def test_a_y_scan_above_the_time_limit_is_refused_before_it_runs(bank, claims):
+def test_a_y_scan_above_the_time_limit_is_refused_before_it_runs(bank, claims, monkeypatch):
+    def ran(*args, **kwargs):  # a refusal evaluates nothing; a bug fails here, not in hours
+        raise AssertionError("y_scan evaluated claims instead of refusing")
+
+    monkeypatch.setattr(S, "evaluate_reading", ran)
     n = 10_000  # 4 s each: 11 h
     with pytest.raises(budget.ResourceError, match=r"y_values_m \(10000 values\): would take"):
         S.y_scan(bank, RD.Reading(), claims, [1.0] * n)
-    limit_min = S.Y_SCAN_S_PER_VALUE * 3 / 60  # three values: exactly at the limit, allowed
+    limit_min = S.Y_SCAN_S_PER_VALUE * 3 / 60  # three values: just above the limit, refused
     with budget.limits(max_minutes=limit_min * 0.999), pytest.raises(budget.ResourceError):
         S.y_scan(bank, RD.Reading(), claims, [1.0, 1.2, 1.4])
+    with (
+        budget.limits(max_minutes=limit_min * 1.001),
+        pytest.raises(AssertionError, match="evaluated claims"),
+    ):
+        S.y_scan(bank, RD.Reading(), claims, [1.0, 1.2, 1.4])  # just under: it runs
