@@ -191,7 +191,7 @@ def test_a_gzip_whose_trailer_lies_is_stopped_while_reading(tmp_path, capsys, ki
     path = tmp_path / "liar.csv.gz"
     _bomb(path, 2_000_000, trailer_lies=True)
     size = tablefile.table_size(path, "x")
-    assert size.text_bytes < 1e6  # the estimate is fooled (4x the file)
+    assert size.text_bytes == 4 * path.stat().st_size  # fooled: the floor of 4x the file
     command = ["comfort", "--record"] if kind == "record" else ["track", "--profile"]
     _refused(
         capsys,
