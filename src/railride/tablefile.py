@@ -41,19 +41,24 @@ ANNOUNCE_S = 2.0
 class TableSize:
     """The size of a text table before it is read.
 
-    Attributes
+    Parameters
     ----------
     text_bytes : float
-        Text bytes (the file's size; for gzip the trailer's size, or 4x the file if larger; a
-        trailer above :data:`MAX_DEFLATE_RATIO` times the file is ignored).
+        Text size, a count of bytes (the file's size; for gzip the trailer's size, or 4x the
+        file if larger; a trailer above :data:`MAX_DEFLATE_RATIO` times the file is ignored).
     row_bytes : float
-        Mean bytes per line of the first :data:`HEAD_BYTES`.
-    rows : float
-        Estimated rows, ``text_bytes / row_bytes``.
-    gzip : bool
+        Mean line length of the first :data:`HEAD_BYTES`, a count of bytes.
+    gz : bool
         Whether the file is gzip-compressed (the text size is then a lower bound).
     columns : int
-        Columns of the header (its first line's commas + 1).
+        Columns of the header (its first line's commas + 1), a count.
+
+    Attributes
+    ----------
+    rows : float
+        Estimated rows, ``text_bytes / row_bytes`` (a count).
+    gzip : bool
+        ``gz``.
     """
 
     def __init__(self, text_bytes: float, row_bytes: float, gz: bool, columns: int = 1) -> None:
@@ -64,7 +69,13 @@ class TableSize:
         self.gzip = gz
 
     def describe(self) -> str:
-        """``about N rows of B bytes (gzip: at least)``."""
+        """The size as text.
+
+        Returns
+        -------
+        str
+            ``about N rows of B bytes, T of text`` (``gzip: at least``).
+        """
         extra = ", gzip: at least" if self.gzip else ""
         return (
             f"about {self.rows:.3g} rows of {self.row_bytes:.0f} bytes, "
@@ -164,14 +175,14 @@ def open_table(
     what : str
         The option or parameter and the file, for messages.
     bytes_per_row : float
-        Memory the reader holds per row, bytes (measured by the reader).
+        Memory the reader holds per row, a count of bytes (measured by the reader).
     seconds_per_row : float
         Time the reader takes per row, s (one quiet core).
     extra_bytes : float
-        Memory that does not grow with the rows, bytes.
+        Memory that does not grow with the rows, a count of bytes.
     bytes_per_column : float
-        Memory per row and column of the header (its first line), bytes: added to
-        ``bytes_per_row``.
+        Memory per row and column of the header (its first line), a count of bytes: added
+        to ``bytes_per_row``.
     remedy : str
         What makes the file smaller, in the message.
 
