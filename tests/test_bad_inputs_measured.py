@@ -332,3 +332,36 @@ def test_outputs_that_would_overwrite_an_input_or_each_other_are_refused_first(
     argv = [a.format(**names) for a in command]
     _refused(capsys, argv, *(w.format(**names) for w in words), tmp_path=tmp_path)
     assert (r.read_bytes(), p.read_bytes()) == before
+
+
+def test_a_record_of_more_points_than_the_time_limit_holds_is_refused_before_evaluating(
+    tmp_path, capsys
+):
+    """Three points of 60 s: 3 x EVALUATE_S_PER_POINT; a limit just below refuses, naming the
+    count; just above, each point is reported to the progress callback."""
+    one = _record_text().splitlines()
+    rows = [f"{p},{line}" for p in "ABC" for line in one[1:]]
+    path = tmp_path / "pts.csv"
+    path.write_text("point," + one[0] + "\n" + "\n".join(rows) + "\n")
+    seconds = 3 * records.EVALUATE_S_PER_POINT
+    minutes = f"{0.999 * seconds / 60:.9g}"
+    _refused(
+        capsys,
+        [
+            "--max-minutes",
+            minutes,
+            "comfort",
+            "--record",
+            str(path),
+            "--out",
+            str(tmp_path / "out.csv"),
+        ],
+        f"--record '{path}' (3 points): would take about",
+        "split the record",
+        tmp_path=tmp_path,
+    )
+    calls = []
+    with budget.limits(max_minutes=1.001 * seconds / 60):
+        done = records.evaluate_file(path, progress=lambda d, t: calls.append((d, t)))
+    assert [e.point for e in done] == ["A", "B", "C"]
+    assert calls == [(1, 3), (2, 3), (3, 3)]

@@ -52,12 +52,14 @@ def _stem_path(path: str, suffix: str) -> Path:
 
 
 def _cmd_comfort(args) -> int:
-    from . import records
+    from . import progress, records
     from .cli import write_csv_atomic
     from .io import save_figure
 
     evaluations = _read_as_option(
-        lambda path: records.evaluate_file(path, args.variant, args.periodic),
+        lambda path: records.evaluate_file(
+            path, args.variant, args.periodic, progress.printer("railride comfort", "points")
+        ),
         args.record,
         "--record",
     )

@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import gzip
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -88,6 +88,9 @@ READ_BYTES_PER_ROW = 120.0
 READ_BYTES_PER_COLUMN = 24.0
 #: Time per row to read and evaluate, s (measured ~1 us on a loaded 2-core machine).
 READ_S_PER_ROW = 1.5e-6
+#: Time per point of a record beyond its rows, s (measured 6.5 ms a point, 2,000 points of
+#: 7 s each, on a loaded 2-core machine).
+EVALUATE_S_PER_POINT = 0.01
 #: Relative tolerance on the time step (the times are printed with 10 significant digits).
 STEP_RTOL = 1e-6
 #: History run through the filters first for ``periodic=True``, s (Wb's 0.4 Hz high-pass
@@ -519,7 +522,10 @@ def blocks_table(evaluations: list[Evaluation]) -> pd.DataFrame:
 
 
 def evaluate_file(
-    path: str | Path, variant: str | None = "en12299", periodic: bool = False
+    path: str | Path,
+    variant: str | None = "en12299",
+    periodic: bool = False,
+    progress: Callable[[int, int], None] | None = None,
 ) -> list[Evaluation]:
     """:func:`read_records` then :func:`evaluate` for every point of the file.
 
@@ -531,13 +537,36 @@ def evaluate_file(
         Wb constants.
     periodic : bool
         See :func:`evaluate`.
+    progress : callable(done, total), optional
+        Called after every point (:mod:`railride.progress`).
 
     Returns
     -------
     list of Evaluation
         One per point.
+
+    Raises
+    ------
+    railride.budget.ResourceError
+        For more points than the time limit holds at :data:`EVALUATE_S_PER_POINT` each
+        (checked after reading, before evaluating).
     """
-    return [evaluate(r, variant, periodic) for r in read_records(path)]
+    from . import budget
+
+    recs = read_records(path)
+    budget.check(
+        f"record {str(path)!r} ({len(recs)} points)",
+        0.0,
+        EVALUATE_S_PER_POINT * len(recs),
+        f"{len(recs)} points evaluated one by one",
+        "split the record",
+    )
+    out = []
+    for r in recs:
+        out.append(evaluate(r, variant, periodic))
+        if progress is not None:
+            progress(len(out), len(recs))
+    return out
 
 
 # ------------------------------------------------------------------------------- figure
