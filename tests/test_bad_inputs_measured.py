@@ -70,7 +70,7 @@ def _file_cases(tmp_path, kind):
     cases = {}
     cases["missing"] = (tmp_path / "nope.csv", ["no such file"])
     (tmp_path / "folder").mkdir()
-    cases["a folder"] = (tmp_path / "folder", ["no such file"])
+    cases["a folder"] = (tmp_path / "folder", ["is a directory, not a file"])
     (tmp_path / "empty.csv").write_text("")
     cases["empty"] = (tmp_path / "empty.csv", ["the file is empty"])
     (tmp_path / "long.bin").write_bytes(b"\x89PNG" + b"\x00" * 70_000)

@@ -167,7 +167,12 @@ def read_profile(path: str | Path) -> Profile:
     """
     path = check_path("path", path)
     if not path.is_file():
-        raise _fail(path, "", "no such file")
+        what = (
+            "is a directory, not a file"
+            if path.is_dir()
+            else ("is not a regular file" if path.exists() else "no such file")
+        )
+        raise _fail(path, "", what)
     from . import tablefile
 
     try:

@@ -280,7 +280,12 @@ def read_records(path: str | Path) -> list[Record]:
     """
     path = check_path("path", path)
     if not path.is_file():
-        raise _fail(path, "", "no such file")
+        what = (
+            "is a directory, not a file"
+            if path.is_dir()
+            else ("is not a regular file" if path.exists() else "no such file")
+        )
+        raise _fail(path, "", what)
     frame = _read_frame(path)
     header = [str(c) for c in frame.columns]
     clean = [c.split(".")[0] if c.rsplit(".", 1)[-1].isdigit() else c for c in header]
