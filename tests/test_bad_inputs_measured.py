@@ -365,3 +365,26 @@ def test_a_record_of_more_points_than_the_time_limit_holds_is_refused_before_eva
         done = records.evaluate_file(path, progress=lambda d, t: calls.append((d, t)))
     assert [e.point for e in done] == ["A", "B", "C"]
     assert calls == [(1, 3), (2, 3), (3, 3)]
+
+
+def test_a_read_above_the_time_limit_is_refused_and_a_long_one_announced(
+    tmp_path, capsys, monkeypatch
+):
+    """Time: rows x READ_S_PER_ROW against the time limit (refused just below it); a read
+    estimated above ANNOUNCE_S prints one line first (lowered to 0 here: every read)."""
+    path = tmp_path / "r.csv"
+    path.write_text(_record_text())
+    size = tablefile.table_size(path, "x")
+    seconds = size.rows * records.READ_S_PER_ROW
+    with (
+        budget.limits(max_minutes=0.999 * seconds / 60),
+        pytest.raises(budget.ResourceError, match=rf"record '{path}': would take about"),
+    ):
+        records.read_records(path)
+    monkeypatch.setattr(tablefile, "ANNOUNCE_S", 0.0)
+    records.read_records(path)
+    err = capsys.readouterr().err
+    assert err.startswith(f"record '{path}': reading about {size.rows:.3g} rows of")
+    monkeypatch.setattr(tablefile, "ANNOUNCE_S", 2 * seconds)  # estimated below: silent
+    records.read_records(path)
+    assert capsys.readouterr().err == ""

@@ -124,7 +124,7 @@ def table_size(path: Path, what: str) -> TableSize:
     except (OSError, EOFError) as exc:
         raise ParameterError(f"{what}: cannot be read ({type(exc).__name__}: {exc})") from None
     first = head.find(b"\n")
-    if len(head) >= MAX_HEADER_BYTES and (first < 0 or first >= MAX_HEADER_BYTES):
+    if len(head) >= MAX_HEADER_BYTES and first < 0:  # no line end in the first 64 kB
         raise ParameterError(
             f"{what}: its first line is longer than {MAX_HEADER_BYTES} bytes: expected a CSV "
             "table starting with a header of column names (is it a binary file?)"
@@ -162,7 +162,6 @@ def open_table(
     what: str,
     bytes_per_row: float,
     seconds_per_row: float = 0.0,
-    extra_bytes: float = 0.0,
     bytes_per_column: float = 0.0,
     remedy: str = "split the file",
 ) -> Iterator[io.BufferedReader]:
@@ -178,8 +177,6 @@ def open_table(
         Memory the reader holds per row, a count of bytes (measured by the reader).
     seconds_per_row : float
         Time the reader takes per row, s (one quiet core).
-    extra_bytes : float
-        Memory that does not grow with the rows, a count of bytes.
     bytes_per_column : float
         Memory per row and column of the header (its first line), a count of bytes: added
         to ``bytes_per_row``.
@@ -199,10 +196,10 @@ def open_table(
     """
     size = table_size(path, what)
     bytes_per_row = bytes_per_row + bytes_per_column * size.columns
-    nbytes = extra_bytes + size.rows * bytes_per_row
+    nbytes = size.rows * bytes_per_row
     seconds = size.rows * seconds_per_row
     budget.check(what, nbytes, seconds, size.describe(), remedy)
-    allowed = (budget.max_memory_bytes() - extra_bytes) / bytes_per_row * size.row_bytes
+    allowed = budget.max_memory_bytes() / bytes_per_row * size.row_bytes
 
     def refuse(count: int) -> budget.ResourceError:
         return budget.ResourceError(
