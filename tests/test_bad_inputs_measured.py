@@ -388,3 +388,12 @@ def test_a_read_above_the_time_limit_is_refused_and_a_long_one_announced(
     monkeypatch.setattr(tablefile, "ANNOUNCE_S", 2 * seconds)  # estimated below: silent
     records.read_records(path)
     assert capsys.readouterr().err == ""
+
+
+def test_a_blank_first_line_is_not_taken_for_a_binary_file(tmp_path):
+    """pandas skips blank lines: a record starting with one (and longer than the 64 kB head)
+    is legal and read; only a first line without any line end in 64 kB is refused."""
+    path = tmp_path / "r.csv"
+    path.write_text("\n" + _record_text())
+    assert path.stat().st_size > tablefile.HEAD_BYTES
+    assert records.read_records(path)[0].n_samples == GOOD_RECORD_ROWS
