@@ -342,3 +342,12 @@ def test_tables_on_stdout_have_no_index_column(capsys):
         + ["--speeds-kmh", "300"]
     )
     assert capsys.readouterr().out.startswith("body,spectrum,coherence,point,x_m,y_m,")
+
+
+def test_the_parsers_definition_names_are_the_libraries():
+    """Oracle: railride.ride.DEFINITIONS itself (the parser lists its keys without importing
+    railride.ride, to start fast)."""
+    from railride import cli
+    from railride.ride import DEFINITIONS
+
+    assert cli.DEFINITION_NAMES == tuple(sorted(DEFINITIONS))

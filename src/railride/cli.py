@@ -834,16 +834,26 @@ def _band_args(p, f_min: float, f_max: float, what: str = "frequency") -> None:
     )
 
 
-def _definition_arg(p) -> None:
-    from .ride import DEFINITIONS
+#: The keys of :data:`railride.ride.DEFINITIONS`, sorted (a test checks they agree): the
+#: parser names them without importing railride.ride, whose scipy/pandas imports took ~0.9 s
+#: of every command's start, refusals included.
+DEFINITION_NAMES = (
+    "band_ms_4_20",
+    "band_rms_4_20",
+    "nmvz",
+    "wb_rms",
+    "wb_rms_4_20",
+    "wb_rms_full",
+    "wb_rms_iso",
+)
 
+
+def _definition_arg(p) -> None:
     p.add_argument(
         "--definition",
         default="wb_rms",
-        type=_argtype(
-            lambda t: check_choice("--definition", t, sorted(DEFINITIONS)), "--definition"
-        ),
-        help=f"ride index (railride.ride.DEFINITIONS): {', '.join(sorted(DEFINITIONS))}; "
+        type=_argtype(lambda t: check_choice("--definition", t, DEFINITION_NAMES), "--definition"),
+        help=f"ride index (railride.ride.DEFINITIONS): {', '.join(DEFINITION_NAMES)}; "
         "wb_rms is the paper's",
     )
 
