@@ -178,7 +178,7 @@ def test_a_gzip_bomb_is_refused_from_its_trailer(tmp_path, capsys, kind):
         capsys,
         ["--max-memory-gb", "0.01", *command, str(path), "--out", str(tmp_path / "out.csv")],
         f"--{kind} '{path}': needs about",
-        "8 MB of text, gzip: at least",
+        "8 MB of text or more (gzip)",
         "above the limit of 10 MB",
         tmp_path=tmp_path,
     )
@@ -259,6 +259,31 @@ def test_simulate_profile_runs_above_the_limit_are_refused_before_running(
     assert not (tmp_path / "out.csv").exists()
 
 
+def test_simulate_profile_run_is_estimated_from_the_file_before_reading(tmp_path, monkeypatch):
+    """check_profile_file_run: rows from the file's size x j steps per sample (1 km/h at
+    400 Hz over 0.25 m: j = 360) x run_estimate, refused without calling read_profile."""
+    from railride import simulate
+    from railride.model import build_model
+    from railride.parameters import load_vehicle
+    from railride.simulate_profile import check_profile_file_run
+
+    path = tmp_path / "p.csv"
+    path.write_text(_profile_text(8192))
+    model = build_model(load_vehicle(VEHICLE_CSV))
+    rows = tablefile.table_size(path, "x").rows
+    nbytes = simulate.run_estimate(round(rows) * 360, 0, 6, 4, True)[0]
+    monkeypatch.setattr(profile, "read_profile", lambda *a: pytest.fail("read"))
+    with (
+        budget.limits(max_memory_gb=0.99 * nbytes / 1e9),
+        pytest.raises(
+            budget.ResourceError, match=r"at v_m_s = 0.277778: needs about .* samples x 6 point"
+        ),
+    ):
+        check_profile_file_run(model, path, 1 / 3.6, 6)
+    with budget.limits(max_memory_gb=1.01 * (nbytes + 24 * rows) / 1e9):
+        check_profile_file_run(model, path, 1 / 3.6, 6)  # just under: nothing happens
+
+
 def test_simulate_profile_too_short_names_the_option(tmp_path, capsys):
     path = tmp_path / "p.csv"
     path.write_text(_profile_text(8192))  # 2 km; from rest at 300 km/h needs 3.8 km
@@ -274,7 +299,8 @@ def test_simulate_profile_names_the_option_for_a_bad_file(tmp_path, capsys):
     _bomb(path, 2_000_000)
     argv = ["--max-memory-gb", "0.01", "simulate", "--vehicle", str(VEHICLE_CSV)]
     argv += ["--speed-kmh", "300", "--profile", str(path), "--out", str(tmp_path / "out.csv")]
-    _refused(capsys, argv, f"--profile '{path}': needs about", tmp_path=tmp_path)
+    # refused before reading: the run over ~2e6 rows estimated from the file's size
+    _refused(capsys, argv, f"--profile '{path}' at --speed-kmh 300: needs about", tmp_path=tmp_path)
 
 
 # ------------------------------------------------------------------------------- outputs

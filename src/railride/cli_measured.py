@@ -239,7 +239,7 @@ def simulate_over_profile(
     from . import budget, progress, records, simulate
     from .cli import write_csv_atomic
     from .profile import read_profile
-    from .simulate_profile import run_profile
+    from .simulate_profile import check_profile_file_run, run_profile
     from .units import kmh_to_m_s
 
     if args.track_km is not None or args.duration_s is not None:
@@ -252,11 +252,13 @@ def simulate_over_profile(
             f"--profile with --out-profile {args.out_profile!r}: the profile is the input "
             f"({args.profile!r}); --out-profile writes the rails of a synthesised run"
         )
-    prof = _read_as_option(read_profile, args.profile, "--profile")
     model = build(args)
     points = parse_points(args.points, args.points_file, model.vehicle)
     v = kmh_to_m_s(args.speed_kmh)
     try:
+        # the run's size from the file's size, before the file is read
+        check_profile_file_run(model, args.profile, v, len(points), args.fs_min)
+        prof = _read_as_option(read_profile, args.profile, "--profile")
         run = run_profile(
             model,
             prof,
@@ -268,9 +270,18 @@ def simulate_over_profile(
             progress=progress.printer("railride simulate", "samples"),
         )
     except budget.ResourceError as exc:  # name the options the user typed
+        text = str(exc)
+        for head in (
+            f"--profile {args.profile!r}: ",
+            f"profile {str(Path(args.profile))!r} at v_m_s = ",
+            f"profile {args.profile} at v_m_s = ",
+        ):
+            if text.startswith(head):
+                text = text[len(head) :]
+                text = text.split(": ", 1)[1] if head.endswith("= ") else text
+                break
         raise budget.ResourceError(
-            f"--profile {args.profile!r} at --speed-kmh {args.speed_kmh:g}: "
-            f"{str(exc).split(': ', 2)[-1]}"
+            f"--profile {args.profile!r} at --speed-kmh {args.speed_kmh:g}: {text}"
         ) from None
     except ValueError as exc:  # "profile <file>: too short ..." names the option
         text = str(exc)

@@ -59,7 +59,13 @@ from .model import Model
 from .parameters import FloorPoint
 from .profile import Profile
 
-__all__ = ["PROFILE_BYTES_PER_SAMPLE", "profile_of_run", "profile_sample_rate", "run_profile"]
+__all__ = [
+    "PROFILE_BYTES_PER_SAMPLE",
+    "check_profile_file_run",
+    "profile_of_run",
+    "profile_sample_rate",
+    "run_profile",
+]
 
 #: Memory of the profile itself during a run, bytes per profile sample (x, two rails).
 PROFILE_BYTES_PER_SAMPLE = 24
@@ -105,6 +111,78 @@ def profile_sample_rate(
     off = (x - x.min()) / step
     integer = bool(np.all(np.abs(off - np.round(off)) * step <= OFFSET_ATOL_M))
     return j * v / dx, j, np.round(off) if integer else off, integer
+
+
+def check_profile_file_run(
+    model: Model,
+    path: str | Path,
+    v_m_s: float,
+    n_points: int,
+    fs_min_hz: float | None = None,
+) -> None:
+    """Refuse a run over a profile file that the memory or time limit cannot hold, before
+    the file is read.
+
+    The rows come from the file's size and first lines (:func:`railride.tablefile.table_size`),
+    the spacing from its first two rows; the run is then estimated as :func:`run_profile` does,
+    as an upper bound (``n_rows x j`` samples, no transient discarded). A file whose first rows
+    cannot be read this way is left to :func:`railride.profile.read_profile` (its errors).
+
+    Parameters
+    ----------
+    model : Model
+        The vehicle model.
+    path : str or Path
+        The profile CSV (``.gz``: gzip).
+    v_m_s : float
+        Train speed, m/s (> 0).
+    n_points : int
+        Output points (a count).
+    fs_min_hz : float, optional
+        Lowest sample rate, Hz (default as :func:`run_profile`).
+
+    Raises
+    ------
+    railride.budget.ResourceError
+        For an estimate above the memory or time limit (naming the file and the speed).
+    """
+    import gzip
+
+    from . import tablefile
+    from ._checks import ParameterError
+
+    path = Path(path)
+    if not path.is_file():
+        return
+    try:
+        size = tablefile.table_size(path, f"profile {str(path)!r}")
+        opener = gzip.open if path.suffix.lower() == ".gz" else open
+        with opener(path, "rt", encoding="utf-8", errors="replace") as fh:
+            lines = [fh.readline() for _ in range(3)]
+        header = [c.strip() for c in lines[0].split(",")]
+        k = header.index("x_m")
+        dx = float(lines[2].split(",")[k]) - float(lines[1].split(",")[k])
+    except (OSError, EOFError, ValueError, IndexError, ParameterError):
+        return
+    if not (math.isfinite(dx) and dx > 0):
+        return
+    v = sim._positive(v_m_s, "v_m_s", "m/s")
+    fs_min = (
+        sim.FS_PER_F_MAX * sim.DEFAULT_BAND_HZ[1]
+        if fs_min_hz is None
+        else sim._positive(fs_min_hz, "fs_min_hz", "Hz")
+    )
+    fs, j, offsets, integer = profile_sample_rate(model, v, dx, fs_min)
+    total = math.ceil(size.rows) * j
+    nbytes, seconds = sim.run_estimate(total, 0, n_points, offsets.size, integer)
+    budget.check(
+        f"profile {str(path)!r} at v_m_s = {v:.6g}",
+        nbytes + PROFILE_BYTES_PER_SAMPLE * size.rows,
+        seconds,
+        f"about {total:.3g} samples x {n_points} point(s) at fs = {fs:.6g} Hz, from "
+        f"{size.describe()}",
+        "fewer points, a higher speed, a lower fs_min_hz (--fs-min) or a shorter profile",
+    )
 
 
 def run_profile(

@@ -74,9 +74,9 @@ class TableSize:
         Returns
         -------
         str
-            ``about N rows of B bytes, T of text`` (``gzip: at least``).
+            ``about N rows of B bytes, T of text`` (`` or more (gzip)``).
         """
-        extra = ", gzip: at least" if self.gzip else ""
+        extra = " or more (gzip)" if self.gzip else ""
         return (
             f"about {self.rows:.3g} rows of {self.row_bytes:.0f} bytes, "
             f"{budget.format_bytes(self.text_bytes)} of text{extra}"
