@@ -60,7 +60,14 @@ def grid(spec):
 
 
 y_values = grid(sm.params.y_scan)
-y_frame = S.y_scan(bank, default or PIPELINE_READING, claims, y_values, memo.deps)
+y_frame = S.y_scan(
+    bank,
+    default or PIPELINE_READING,
+    claims,
+    y_values,
+    memo.deps,
+    progress=progress.printer("readings y scan", "y values"),
+)
 phases["fine y scan"] = time.process_time() - t1
 t1 = time.process_time()
 yj = sm.params.y_joint
