@@ -116,3 +116,19 @@ def test_a_y_scan_above_the_time_limit_is_refused_before_it_runs(bank, claims, m
         pytest.raises(AssertionError, match="evaluated claims"),
     ):
         S.y_scan(bank, RD.Reading(), claims, [1.0, 1.2, 1.4])  # just under: it runs
+
+
+def test_y_scan_reports_progress_per_value(bank, claims, monkeypatch):
+    """Oracle: the documented callback, (values done, values), once per y (the claims'
+    evaluation is replaced: only the loop is under test)."""
+
+    def rows(bank_, reading, items, memo, ctx):
+        return [{"id": it[0], "value": "0", "pass": True, "error": 0.0} for it in items]
+
+    monkeypatch.setattr(S, "evaluate_reading", rows)
+    calls = []
+    frame = S.y_scan(
+        bank, RD.Reading(), claims, [1.0, 1.2, 1.4], progress=lambda d, t: calls.append((d, t))
+    )
+    assert calls == [(1, 3), (2, 3), (3, 3)]
+    assert sorted(set(frame["y_m"])) == [1.0, 1.2, 1.4]
