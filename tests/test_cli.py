@@ -391,3 +391,12 @@ def test_top_level_help_is_plain_text(capsys):
     assert main(["--help"]) == 0
     text = capsys.readouterr().out
     assert "``" not in text and ":mod:" not in text and "railride <command> --help" in text
+
+
+def test_the_parsers_definition_names_are_the_libraries():
+    """Oracle: railride.ride.DEFINITIONS itself (the parser lists its keys without importing
+    railride.ride, to start fast)."""
+    from railride import _cli_options
+    from railride.ride import DEFINITIONS
+
+    assert _cli_options.DEFINITION_NAMES == tuple(sorted(DEFINITIONS))

@@ -45,6 +45,19 @@ The profile: x_m (m, uniform) and z_right_m, z_left_m (m). The spectrum CSV (Wel
 }
 
 
+def _read_as_option(read: Callable, path: str, flag: str):
+    """``read(path)``, its errors naming the option: ``record 'x.csv': ...`` becomes
+    ``--record 'x.csv': ...`` (same type, one line)."""
+    try:
+        return read(path)
+    except ValueError as exc:
+        text = str(exc)
+        word = flag.lstrip("-")
+        if not text.startswith(word + " "):
+            raise
+        raise type(exc)(f"--{text}") from None
+
+
 def _stem_path(path: str, suffix: str) -> Path:
     p = Path(path)
     return p.with_name(p.stem + suffix)
@@ -63,11 +76,17 @@ def run_comfort(args: argparse.Namespace) -> int:
     int
         Exit status 0.
     """
-    from . import records
+    from . import progress, records
     from .cli import write_csv_atomic
     from .io import save_figure
 
-    evaluations = records.evaluate_file(args.record, args.variant, args.periodic)
+    evaluations = _read_as_option(
+        lambda path: records.evaluate_file(
+            path, args.variant, args.periodic, progress.printer("railride comfort", "points")
+        ),
+        args.record,
+        "--record",
+    )
     table = records.summary_table(evaluations)
     if args.out:
         write_csv_atomic(table, args.out)
@@ -110,13 +129,24 @@ def run_track_estimate(args: argparse.Namespace) -> int:
     -------
     int
         Exit status 0.
+
+    Raises
+    ------
+    ValueError
+        For a ``--segment-m`` the profile cannot hold (the message names the option).
     """
     from . import profile
     from .cli import write_csv_atomic
     from .io import save_figure
 
-    prof = profile.read_profile(args.profile)
-    est = profile.estimate(prof, args.segment_m)
+    prof = _read_as_option(profile.read_profile, args.profile, "--profile")
+    try:
+        est = profile.estimate(prof, args.segment_m)
+    except ValueError as exc:  # name the option the user typed
+        text = str(exc)
+        if not text.startswith("segment_m = "):
+            raise
+        raise type(exc)("--segment-m = " + text.split(" = ", 1)[1]) from None
     fit = profile.fit_fra(est)
     table = profile.spectrum_table(est, fit)
     write_csv_atomic(table, args.out)
@@ -252,10 +282,10 @@ def simulate_over_profile(
         For --track-km, --duration-s or --out-profile given with --profile (the record covers
         the profile, which is the input).
     """
-    from . import progress, records, simulate
+    from . import budget, progress, records, simulate
     from .cli import write_csv_atomic
     from .profile import read_profile
-    from .simulate_profile import run_profile
+    from .simulate_profile import check_profile_file_run, run_profile
     from .units import kmh_to_m_s
 
     if args.track_km is not None or args.duration_s is not None:
@@ -268,20 +298,42 @@ def simulate_over_profile(
             f"--profile with --out-profile {args.out_profile!r}: the profile is the input "
             f"({args.profile!r}); --out-profile writes the rails of a synthesised run"
         )
-    prof = read_profile(args.profile)
     model = build(args)
     points = parse_points(args.points, args.points_file, model.vehicle)
     v = kmh_to_m_s(args.speed_kmh)
-    run = run_profile(
-        model,
-        prof,
-        v,
-        points,
-        quantity=args.quantity,
-        fs_min_hz=args.fs_min,
-        start=args.start or "rest",
-        progress=progress.printer("railride simulate", "samples"),
-    )
+    try:
+        # the run's size from the file's size, before the file is read
+        check_profile_file_run(model, args.profile, v, len(points), args.fs_min)
+        prof = _read_as_option(read_profile, args.profile, "--profile")
+        run = run_profile(
+            model,
+            prof,
+            v,
+            points,
+            quantity=args.quantity,
+            fs_min_hz=args.fs_min,
+            start=args.start or "rest",
+            progress=progress.printer("railride simulate", "samples"),
+        )
+    except budget.ResourceError as exc:  # name the options the user typed
+        text = str(exc)
+        for head in (
+            f"--profile {args.profile!r}: ",
+            f"profile {str(Path(args.profile))!r} at v_m_s = ",
+            f"profile {args.profile} at v_m_s = ",
+        ):
+            if text.startswith(head):
+                text = text[len(head) :]
+                text = text.split(": ", 1)[1] if head.endswith("= ") else text
+                break
+        raise budget.ResourceError(
+            f"--profile {args.profile!r} at --speed-kmh {args.speed_kmh:g}: {text}"
+        ) from None
+    except ValueError as exc:  # "profile <file>: too short ..." names the option
+        text = str(exc)
+        if not text.startswith("profile "):
+            raise
+        raise type(exc)(f"--profile {args.profile!r}: {text.split(': ', 1)[1]}") from None
     print(
         f"# profile {args.profile}: {prof.length_m / 1000:.6g} km at {prof.dx_m:g} m, "
         f"{args.speed_kmh:g} km/h, fs = {run.fs_hz:.6g} Hz, {run.n_samples} samples x "
