@@ -27,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .units import KMH_PER_M_S
+
 __all__ = [
     "MAX_SPEEDS",
     "MAX_SPEED_KMH",
@@ -66,7 +68,7 @@ MAX_SPEEDS: int = 100_000
 MAX_SPEED_KMH: float = 600.0
 
 #: :data:`MAX_SPEED_KMH` in m/s.
-MAX_SPEED_M_S: float = MAX_SPEED_KMH / 3.6
+MAX_SPEED_M_S: float = MAX_SPEED_KMH / KMH_PER_M_S
 
 
 def _show(value: object, limit: int = 80) -> str:
@@ -427,10 +429,11 @@ def parse_range(
                 )
             values = first + step * np.arange(count)
         else:
+            items: list
             if isinstance(value, str):
                 items = [t for t in value.split(",") if t.strip()]
             elif isinstance(value, (list, tuple, np.ndarray)):
-                items = list(np.ravel(value)) if isinstance(value, np.ndarray) else value
+                items = list(np.ravel(value)) if isinstance(value, np.ndarray) else list(value)
             else:
                 items = [value]
             if any(isinstance(v, (bool, np.bool_)) or v is None for v in items):

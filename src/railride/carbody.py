@@ -9,7 +9,7 @@ a mode of the set, ``<mode>.f_hz|zeta``, or an equipment body, ``<body>.<field>`
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -42,9 +42,10 @@ def check_extras(vehicle: Vehicle) -> tuple:
     ------
     ParameterError
         A mode set that is not a ModeSet or comes with analytic modes; equipment that is not a
-        sequence of Equipment, has a duplicate name or hangs off the floor.
+        sequence of Equipment (at most ``railride.equipment.MAX_BODIES``), has a duplicate
+        name or hangs off the floor.
     """
-    from .equipment import Equipment
+    from .equipment import MAX_BODIES, Equipment
     from .modeset import ModeSet
 
     src = vehicle.source
@@ -61,6 +62,10 @@ def check_extras(vehicle: Vehicle) -> tuple:
     equipment = vehicle.equipment
     if isinstance(equipment, (str, bytes)) or not isinstance(equipment, (tuple, list)):
         raise _fail(src, "equipment", equipment, "a tuple of Equipment")
+    if len(equipment) > MAX_BODIES:
+        raise _fail(
+            src, "equipment", f"{len(equipment)} bodies", f"at most {MAX_BODIES} (each a DOF)"
+        )
     seen = set()
     for e in equipment:
         if not isinstance(e, Equipment):
@@ -147,7 +152,10 @@ class ExtraOverrides:
         ms = self.vehicle.mode_set
         mode_changes = {k: v for k, v in self.changes.items() if k[0] in self.modes}
         if mode_changes:
-            arrays = {f: np.array(getattr(ms, f), dtype=float) for f in self.MODE_FIELDS}
+            assert ms is not None  # self.modes are the set's names
+            arrays: dict[str, Any] = {
+                f: np.array(getattr(ms, f), dtype=float) for f in self.MODE_FIELDS
+            }
             for (name, fld), value in mode_changes.items():
                 arrays[fld][self.modes.index(name)] = value
             out["mode_set"] = replace(ms, **arrays, source=f"{ms.source} with overrides")

@@ -30,6 +30,7 @@ from .frf import modes
 from .model import Model, build_variant
 from .parameters import with_overrides
 from .studies import Evaluator
+from .units import KMH_PER_M_S
 
 __all__ = [
     "CHART_PARAMETERS",
@@ -106,7 +107,7 @@ def chart_estimate(
 def design_chart(
     base: Evaluator,
     parameter: str,
-    values: Sequence[float],
+    values: Sequence[float] | np.ndarray,
     fixed: Mapping[str, float] | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> pd.DataFrame:
@@ -158,7 +159,7 @@ def design_chart(
     rigid_index = rigid.indices(fixed)  # (n_coh, Nv, P): the rigid body has no bending mode
     names = list(base.points)
     speeds = np.asarray(base.speeds_m_s, dtype=float)
-    frames = []
+    frames: list[pd.DataFrame] = []
     for value in vals:
         overrides = {**fixed, parameter: float(value)}
         flex = base.indices(overrides)
@@ -183,7 +184,7 @@ def design_chart(
                         "f_insitu_damped_hz": f_dmp,
                         "coherence": coh,
                         "v_m_s": speeds,
-                        "v_kmh": speeds * 3.6,
+                        "v_kmh": speeds * KMH_PER_M_S,
                         "point": [names[k] for k in worst],
                         "x_m": [base.points[names[k]].x_m for k in worst],
                         "y_m": [base.points[names[k]].y_m for k in worst],

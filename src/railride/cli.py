@@ -16,20 +16,29 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import re
 import sys
+import textwrap
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import __version__, budget, cli_design, cli_measured, io, progress
-from ._checks import (
-    MAX_SPEED_KMH,
-    MAX_SPEEDS,
-    ParameterError,
-    check_choice,
-    parse_speeds_kmh,
-    range_text,
+from . import __version__, budget, cli_measured, io, progress
+from ._checks import ParameterError, parse_range
+from ._cli_options import (
+    _add_command,
+    _chart_options,
+    _data_options,
+    _explore_options,
+    _Help,
+    _map_options,
+    _modes_options,
+    _number,
+    _out_arg,
+    _Parser,
+    _psd_options,
+    _simulate_options,
+    _sweep_options,
 )
+from .units import kmh_to_m_s
 
 if TYPE_CHECKING:  # pandas costs ~0.7 s to import: only the commands that compute need it
     import pandas
@@ -38,8 +47,6 @@ __all__ = ["build_parser", "main", "write_csv_atomic"]
 
 #: Destinations of output-path options checked before a command runs (plus ``out_*``).
 OUTPUT_DESTS = ("out", "csv", "summary", "worst_out", "minimum_out")
-#: Highest frequency a command may ask for, Hz (grids grow with the band).
-MAX_F_HZ = 1000.0
 
 
 def write_csv_atomic(
@@ -67,128 +74,12 @@ def write_csv_atomic(
     io.write_csv(frame, path, float_format, progress.printer(f"writing {path}", "rows"))
 
 
-class _Parser(argparse.ArgumentParser):
-    """Usage errors as one line (``railride psd: error: ...``), exit status 2.
+def _default_vehicle(args) -> None:
+    """``args.vehicle`` set to the packaged series-100 car where no ``--vehicle`` was given."""
+    if getattr(args, "vehicle", "") is None:
+        from .datafiles import DEFAULT_VEHICLE, data_path
 
-    A value starting with ``-`` and a digit (``--points '-1,0'``, a point at x = -1 m) is a
-    value, not an option: argparse's own test knows only plain negative numbers, and said
-    "expected one argument" (no option of railride starts with a digit).
-    """
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = re.compile(r"^-\.?\d")
-
-    def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
-
-
-class _Help(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
-    """Defaults shown (where there is one), epilogs printed as written."""
-
-    def _get_help_string(self, action):
-        if action.default in (None, False, []) or "%(default)" in (action.help or ""):
-            return action.help
-        return super()._get_help_string(action)
-
-
-def _argtype(convert, label: str):
-    """An argparse ``type=`` from a function raising ValueError/TypeError/OSError with a message."""
-
-    def parse(text: str):
-        try:
-            return convert(text)
-        except (ValueError, TypeError, OSError) as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
-
-    parse.__name__ = label
-    return parse
-
-
-def _number(flag: str, lo: float, hi: float, unit: str, open_lo: bool = True):
-    def convert(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            value = None
-        if value is None or not (
-            math.isfinite(value) and (lo < value if open_lo else lo <= value) and value <= hi
-        ):
-            rng = range_text("value", lo, hi, unit, open_lo=open_lo)
-            raise ValueError(f"{flag} = {text}: expected a finite number, {rng}")
-        return value
-
-    return _argtype(convert, flag)
-
-
-def _count(flag: str):
-    def convert(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise ValueError(f"{flag} = {text}: expected a whole number >= 0") from None
-        if value < 0:
-            raise ValueError(f"{flag} = {text}: expected a whole number >= 0")
-        return value
-
-    return _argtype(convert, flag)
-
-
-def _output(flag: str):
-    def convert(text: str) -> str:
-        io.check_target(text)
-        return text
-
-    return _argtype(convert, flag)
-
-
-def _model_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--vehicle",
-        required=True,
-        help="vehicle parameter CSV, e.g. data/vehicles/shinkansen100.csv",
-    )
-    parser.add_argument(
-        "--modes",
-        help="flexible-mode CSV (kind,order,f_hz,zeta), or a tabulated mode set: FE or measured "
-        "shapes as UFF (.unv/.uff) or the mode-set CSV (docs/modesets.md); default: <vehicle "
-        "stem>_modes.csv beside the vehicle file, which must exist unless --rigid",
-    )
-    parser.add_argument(
-        "--equipment",
-        help="under-floor equipment CSV (name,x_m,y_m,mass_kg,k_n_m,c_ns_m): bodies hung on "
-        "mounts under the car body",
-    )
-    parser.add_argument(
-        "--rigid",
-        action="store_true",
-        help="rigid car body (no flexible modes; no modes file needed)",
-    )
-    parser.add_argument(
-        "--n-bending",
-        type=_count("--n-bending"),
-        help="number of bending modes to use (default: all listed in the modes file)",
-    )
-    parser.add_argument(
-        "--n-torsion",
-        type=_count("--n-torsion"),
-        help="number of torsion modes to use (default: all listed in the modes file)",
-    )
-    parser.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="change a parameter for this run, SI units (repeatable): a vehicle symbol, "
-        "e.g. ks=1.5e6, or a mode field, e.g. bending1.f_hz=9.22",
-    )
-    parser.add_argument(
-        "--allow-implausible",
-        action="store_true",
-        help="skip the plausibility ranges of the parameters (railride.parameters."
-        "PARAMETER_SPEC) for an unusual study, e.g. a scaled rig model; physical limits "
-        "still apply and the model's modes are checked",
-    )
+        args.vehicle = str(data_path(DEFAULT_VEHICLE))
 
 
 def _build(args):
@@ -266,8 +157,8 @@ def _checked_modes(model):
 def _cmd_modes(args) -> int:
     model = _build(args)
     table = _checked_modes(model)
-    if args.csv:
-        write_csv_atomic(table, args.csv)
+    if args.out:
+        write_csv_atomic(table, args.out)
     kind = (
         "rigid"
         if model.is_rigid
@@ -335,7 +226,7 @@ def _cmd_psd(args) -> int:
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
-    v = args.speed_kmh / 3.6
+    v = kmh_to_m_s(args.speed_kmh)
     track.check_coverage(spectrum, (args.f_min, args.f_max), [v], f"--spectrum {args.spectrum}")
     # refined at the poles, panels narrow enough for the wheelset delays at this speed (the r.m.s.
     # printed below is a quadrature over the grid)
@@ -347,41 +238,47 @@ def _cmd_psd(args) -> int:
         rows = {k: model.roll_vector(p.x_m) for k, p in points.items()}
         column = "psd_rad2_s4_per_hz"
     wt = wheel_transfer(model, grid.f_hz, rows)
-    psd = output_psd(wt, spectrum, v, args.coherence)
     import pandas as pd
 
-    frames = []
-    for j, (name, p) in enumerate(points.items()):
-        frames.append(
-            pd.DataFrame(
-                {"point": name, "x_m": p.x_m, "y_m": p.y_m, "f_hz": grid.f_hz, column: psd[:, j]}
+    frames, rms = [], {}
+    for coherence in args.coherence:
+        psd = output_psd(wt, spectrum, v, coherence)
+        for j, (name, p) in enumerate(points.items()):
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "v_kmh": args.speed_kmh,
+                        "coherence": coherence,
+                        "body": "rigid" if model.is_rigid else "flexible",
+                        "point": name,
+                        "x_m": p.x_m,
+                        "y_m": p.y_m,
+                        "f_hz": grid.f_hz,
+                        column: psd[:, j],
+                    }
+                )
             )
-        )
+            rms[coherence, name] = float(np.sqrt(grid.integrate(psd[:, j])))
     table = pd.concat(frames, ignore_index=True)
-    table.insert(0, "v_kmh", args.speed_kmh)
-    table.insert(1, "coherence", args.coherence)
-    table.insert(2, "body", "rigid" if model.is_rigid else "flexible")
     if args.out:
         write_csv_atomic(table, args.out)
         print(f"wrote {len(table)} rows to {args.out}")
     else:
         table.to_csv(sys.stdout, index=False, float_format="%.8g")
-    rms = np.sqrt(np.array([grid.integrate(psd[:, j]) for j in range(psd.shape[1])]))
-    for name, r in zip(points, rms):
+    unit = "m/s^2" if args.quantity == "vertical" else "rad/s^2"
+    several = len(args.coherence) > 1
+    for (coherence, name), r in rms.items():
+        label = f"{coherence} {name}" if several else name
         print(
-            f"# {name}: r.m.s. {r:.6g} ({'m/s^2' if args.quantity == 'vertical' else 'rad/s^2'}) over {args.f_min:g}-{args.f_max:g} Hz",
+            f"# {label}: r.m.s. {r:.6g} ({unit}) over {args.f_min:g}-{args.f_max:g} Hz",
             file=sys.stderr,
         )
     return 0
 
 
-def _parse_speeds_kmh(text: str):
-    """Speeds from "90:396:2" (first:last:step, km/h) or "180,270,300" (the one parser,
-    :func:`railride._checks.parse_speeds_kmh`)."""
-    return parse_speeds_kmh(text, "--speeds-kmh")
-
-
 def _cmd_sweep(args) -> int:
+    import numpy as np
+
     from . import track
     from .ride import DEFINITIONS, ride_grid, ride_sweep
 
@@ -394,7 +291,7 @@ def _cmd_sweep(args) -> int:
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
-    speeds = speeds_kmh / 3.6
+    speeds = kmh_to_m_s(speeds_kmh)
     grid = ride_grid(model, v_min_m_s=float(speeds.min()))
     track.check_coverage(
         spectrum, (float(grid.f_hz[0]), float(grid.f_hz[-1])), speeds, f"--spectrum {args.spectrum}"
@@ -411,7 +308,7 @@ def _cmd_sweep(args) -> int:
         table.to_csv(sys.stdout, index=False, float_format="%.8g")
     unit = DEFINITIONS[args.definition].unit
     for (coh, name), part in table.groupby(["coherence", "point"], sort=False):
-        worst = part.loc[part["index"].idxmax()]
+        worst = part.iloc[int(np.argmax(part["index"].to_numpy()))]  # the first maximum
         print(
             f"# {coh} {name}: highest {args.definition} {worst['index']:.4g} {unit} at {worst['v_kmh']:.1f} km/h "
             f"({len(part)} speed{'s' if len(part) != 1 else ''}, grid {grid.size} frequencies)",
@@ -420,23 +317,7 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
-def _parse_coherences(text: str) -> tuple[str, ...]:
-    """Coherence models from "all" or "partial,correlated" (names of track.COHERENCE_MODELS)."""
-    from . import track
-
-    if text.strip() == "all":
-        return track.COHERENCE_MODELS
-    coherences = tuple(c.strip() for c in text.split(",") if c.strip())
-    unknown = [c for c in coherences if c not in track.COHERENCE_MODELS]
-    if unknown or not coherences:
-        raise ValueError(
-            f"--coherence = {text!r}: expected 'all' or comma-separated names from "
-            f"{', '.join(track.COHERENCE_MODELS)}"
-        )
-    return coherences
-
-
-def _simulate_run(args, model, points, spectrum, v):
+def _simulate_run(args, model, points, spectrum, v, coherence):
     from . import simulate
 
     return simulate.run_track(
@@ -447,7 +328,7 @@ def _simulate_run(args, model, points, spectrum, v):
         record_s=args.duration_s,
         track_m=None if args.track_km is None else 1000.0 * args.track_km,
         seed=args.seed,
-        coherence=args.coherence,
+        coherence=coherence,
         quantity=args.quantity,
         band_hz=(args.f_min, args.f_max),
         fs_min_hz=args.fs_min,
@@ -468,12 +349,18 @@ def _cmd_simulate(args) -> int:
         return cli_measured.simulate_over_profile(args, _build, _parse_points)
     if (args.track_km is None) == (args.duration_s is None):
         raise ValueError("--track-km / --duration-s: give exactly one of them")
+    if len(args.coherence) != 1:
+        raise ValueError(
+            f"--coherence = {','.join(args.coherence)}: simulate draws one record, so it takes "
+            "one coherence model (run it once per model)"
+        )
+    coherence = args.coherence[0]
     model = _build(args)
     points = _parse_points(args.points, args.points_file, model.vehicle)
     spectrum = track.by_name(args.spectrum)
-    v = args.speed_kmh / 3.6
+    v = kmh_to_m_s(args.speed_kmh)
     try:
-        run = _simulate_run(args, model, points, spectrum, v)
+        run = _simulate_run(args, model, points, spectrum, v, coherence)
     except budget.ResourceError as exc:  # name the option the user typed, not run_track's
         flag, value = (
             ("--duration-s", args.duration_s)
@@ -484,7 +371,7 @@ def _cmd_simulate(args) -> int:
     print(
         f"# {run.record_s:.6g} s of track ({run.record_s * v / 1000:.6g} km at {args.speed_kmh:g} "
         f"km/h), fs = {run.fs_hz:.6g} Hz, dx = {run.dx_m:.6g} m, {run.n_samples} samples x "
-        f"{len(run.names)} point(s), {args.coherence} rails, seed {args.seed}",
+        f"{len(run.names)} point(s), {coherence} rails, seed {args.seed}",
         file=sys.stderr,
     )
     if args.out_profile:
@@ -500,14 +387,17 @@ def _cmd_simulate(args) -> int:
     # the same indices from the frequency domain, side by side (0.002 Hz resolves every peak)
     f = np.linspace(args.f_min, args.f_max, round((args.f_max - args.f_min) / 0.002) + 1)
     rows = {k: model.body_vector(p.x_m, p.y_m) for k, p in points.items()}
-    psd = output_psd(wheel_transfer(model, f, rows), spectrum, v, args.coherence)
+    psd = output_psd(wheel_transfer(model, f, rows), spectrum, v, coherence)
     table = simulate.comfort_table(
         simulate.comfort_time(run), simulate.comfort_psd(f, psd, list(points), run.band_hz)
     )
     if args.summary:
         write_csv_atomic(table, args.summary)
     for name, part in table.groupby("point", sort=False):
-        values = {r.metric: (r.time_domain, r.frequency_domain) for r in part.itertuples()}
+        values: dict[str, tuple[float, float]] = {
+            str(m): (float(t), float(f))
+            for m, t, f in zip(part["metric"], part["time_domain"], part["frequency_domain"])
+        }
         text = ", ".join(
             f"{label} {values[key][0]:.4g} ({values[key][1]:.4g})"
             for key, label in (
@@ -521,6 +411,157 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+def _cmd_map(args) -> int:
+    from . import track
+    from .floormap import check_half_width, floor_map, floor_response, map_estimate, worst_point
+    from .ride import DEFINITIONS, ride_grid
+
+    if args.points_file:  # parsed, but a map covers the whole floor: say so, not ignore it
+        raise ValueError(
+            f"--points-file = {args.points_file!r}: map uses no named points (it covers the "
+            "whole floor); drop the option"
+        )
+    speeds_kmh = args.speeds_kmh
+    model = _build(args)
+    half = 0.5 * model.vehicle.width if args.half_width_m is None else args.half_width_m
+    half = check_half_width(model, "--half-width-m", half)
+    speeds = kmh_to_m_s(speeds_kmh)
+    grid = ride_grid(model, v_min_m_s=float(speeds.min()))
+    rows, nbytes, seconds = map_estimate(
+        model.vehicle.L, half, args.dx_m, args.dy_m, speeds.size, 1, grid.size, worst=True
+    )
+    budget.check(
+        f"--dx-m = {args.dx_m:g}, --dy-m = {args.dy_m:g}, --speeds-kmh: {speeds.size} speeds",
+        nbytes,
+        seconds,
+        f"{rows:.4g} rows of the map",
+    )
+    fr = floor_response(
+        model, grid, track.by_name(args.spectrum), speeds, args.coherence, args.definition
+    )
+    worst = worst_point(
+        fr, half, tol_m=args.tol_m, progress=progress.printer("railride map", "speeds")
+    )
+    table = floor_map(fr, half, args.dx_m, args.dy_m)
+    if args.out:
+        write_csv_atomic(table, args.out)
+        print(f"wrote {len(table)} rows to {args.out}")
+    else:
+        table.to_csv(sys.stdout, index=False, float_format="%.8g")
+    if args.worst_out:
+        write_csv_atomic(worst, args.worst_out)
+    n_points = len(table) // max(1, speeds.size)
+    for _, w in worst.iterrows():
+        print(
+            f"# {w['coherence']} {w['v_kmh']:.1f} km/h: worst {args.definition} {w['index']:.4g} "
+            f"{DEFINITIONS[args.definition].unit} at x = {w['x_m']:.2f} m, y = {w['y_m']:.2f} m "
+            f"(to {args.tol_m:g} m; map of {n_points} points, |y| <= {half:g} m)",
+            file=sys.stderr,
+        )
+    return 0
+
+
+#: Unit of each ``chart --parameter``'s values, for the messages.
+_VALUE_UNIT = {"bending1.f_hz": "Hz", "bending1.zeta": ""}
+
+
+def _cmd_chart(args) -> int:
+    from . import track
+    from .charts import design_chart, minimum_frequency
+    from .studies import Evaluator
+
+    speeds_kmh = args.speeds_kmh
+    values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
+    model = _build(args)
+    if args.tune:
+        return _tune_chart(args, model, values)
+    if model.n_tabulated:
+        raise ValueError(
+            f"chart --parameter {args.parameter}: the car body's modes are the tabulated set of "
+            f"{model.vehicle.mode_set.source}, which has no analytic bending1; chart an "
+            "equipment body with --tune NAME, or vary a mode with --set <mode>.f_hz=VALUE"
+        )
+    if model.is_rigid or model.n_bending < 1:
+        why = (
+            "drop --rigid"
+            if args.rigid
+            else "drop --n-bending 0"
+            if args.n_bending == 0
+            else "its modes file has none"
+        )
+        raise ValueError(f"chart: the car body needs its first bending mode ({why})")
+    points = _parse_points(args.points, args.points_file, model.vehicle)
+    base = Evaluator(
+        model.vehicle,
+        points,
+        track.by_name(args.spectrum),
+        kmh_to_m_s(speeds_kmh),
+        args.coherence,
+        args.definition,
+    )
+    try:
+        chart = design_chart(
+            base, args.parameter, values, progress=progress.printer("railride chart", "values")
+        )
+    except budget.ResourceError as exc:  # name the option the user typed
+        raise budget.ResourceError(f"--values = {args.values!r}: {str(exc).split(': ', 1)[1]}")
+    if args.out:
+        write_csv_atomic(chart, args.out)
+        print(f"wrote {len(chart)} rows to {args.out}")
+    else:
+        chart.to_csv(sys.stdout, index=False, float_format="%.8g")
+    if args.parameter == "bending1.f_hz":
+        minimum = minimum_frequency(chart, args.bound)
+        if args.minimum_out:
+            write_csv_atomic(minimum, args.minimum_out)
+        ok = minimum[minimum["status"] != "not met"]
+        print(
+            f"# ratio <= {args.bound:g} at the worst point reachable at {len(ok)} of "
+            f"{len(minimum)} speeds within {values[0]:g}-{values[-1]:g} Hz (free-free)",
+            file=sys.stderr,
+        )
+        for _, r in ok.iterrows():
+            print(
+                f"# {r['v_kmh']:.1f} km/h: first bending >= {r['f_free_min_hz']:.3f} Hz free-free "
+                f"({r['f_insitu_min_hz']:.3f} Hz in situ) [{r['status']}]",
+                file=sys.stderr,
+            )
+    return 0
+
+
+def _tune_chart(args, model, f_mount_hz) -> int:
+    """``chart --tune NAME``: the absorber design chart of one equipment body."""
+    from . import track
+    from .absorber import ride_tuning_chart
+
+    zetas = parse_range("--zetas", args.zetas, 0.0, math.inf, "", what="damping ratios")
+    points = _parse_points(args.points, args.points_file, model.vehicle)
+    chart = ride_tuning_chart(
+        model.vehicle,
+        args.tune,
+        points,
+        track.by_name(args.spectrum),
+        kmh_to_m_s(args.speeds_kmh),
+        f_mount_hz,
+        zetas,
+        args.coherence,
+        args.definition,
+    )
+    if args.out:
+        write_csv_atomic(chart, args.out)
+        print(f"wrote {len(chart)} rows to {args.out}")
+    else:
+        chart.to_csv(sys.stdout, index=False, float_format="%.8g")
+    best = chart[chart["optimum"]].iloc[0]
+    print(
+        f"# {args.tune}: best mounts {best['f_mount_hz']:g} Hz, zeta {best['zeta_mount']:g} "
+        f"(k = {best['k_n_m']:.4g} N/m, c = {best['c_ns_m']:.4g} N s/m): worst index "
+        f"{best['value']:.4g}",
+        file=sys.stderr,
+    )
+    return 0
+
+
 def _cmd_data(args) -> int:
     from .datafiles import data_dir, data_path
 
@@ -529,12 +570,10 @@ def _cmd_data(args) -> int:
 
 
 def _cmd_explore(args) -> int:
-    from .datafiles import DEFAULT_VEHICLE, data_path
     from .explore import serve
     from .parameters import load_points, load_vehicle
 
-    if args.vehicle is None:
-        args.vehicle = str(data_path(DEFAULT_VEHICLE))
+    _default_vehicle(args)
     vehicle = load_vehicle(args.vehicle, args.modes, equipment=args.equipment)
     points_csv = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
     points = load_points(points_csv, vehicle) if points_csv.is_file() else {}
@@ -557,149 +596,57 @@ def _cmd_explore(args) -> int:
     return 0
 
 
-_EPILOG = {
-    "modes": """examples:
-  railride modes --vehicle data/vehicles/shinkansen100.csv
-  railride modes --vehicle data/vehicles/shinkansen100.csv --rigid
-  railride modes --vehicle data/vehicles/shinkansen100.csv --set bending1.f_hz=9.22 --csv modes.csv
-""",
-    "psd": """examples:
-  railride psd --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --points "A;F;20.0,1.2" --out psd.csv
-  railride psd --vehicle data/vehicles/shinkansen100.csv --quantity roll --coherence correlated --points C
-  railride psd --vehicle data/vehicles/shinkansen100.csv --spectrum data/track/example_user_spectrum.csv
+#: Every command: name, one-line help, the function adding its options, the function running it.
+_COMMANDS = (
+    (
+        "modes",
+        "natural frequencies, damping ratios and names of the modes",
+        _modes_options,
+        _cmd_modes,
+    ),
+    ("psd", "acceleration PSD at floor points for one speed and track", _psd_options, _cmd_psd),
+    ("sweep", "ride index at floor points against speed (Figs. 12-15)", _sweep_options, _cmd_sweep),
+    (
+        "simulate",
+        "time-domain run over a random track: floor accelerations, EN 12299",
+        _simulate_options,
+        _cmd_simulate,
+    ),
+    ("map", "ride index over the whole floor and its worst point", _map_options, _cmd_map),
+    (
+        "chart",
+        "design chart: ride index and flexible/rigid ratio over a mode parameter x speed",
+        _chart_options,
+        _cmd_chart,
+    ),
+    (
+        "explore",
+        "interactive explorer in the browser (a local web app)",
+        _explore_options,
+        _cmd_explore,
+    ),
+    ("data", "path of the data files railride ships (vehicles, spectra)", _data_options, _cmd_data),
+    (
+        "comfort",
+        "EN 12299 / ISO 2631-1 evaluation of a measured ride record",
+        lambda p: cli_measured.comfort_options(p, _out_arg),
+        cli_measured.run_comfort,
+    ),
+    (
+        "track",
+        "track spectrum estimated from a measured rail-level profile",
+        lambda p: cli_measured.track_options(p, _out_arg, _number),
+        cli_measured.run_track_estimate,
+    ),
+)
 
-Points are names from the points file or x,y in m (0 <= x <= L, |y| <= width/2 of the car).
-""",
-    "sweep": """examples:
-  railride sweep --vehicle data/vehicles/shinkansen100.csv --speeds-kmh 90:396:1 --points "E;F" --out sweep.csv
-  railride sweep --vehicle data/vehicles/shinkansen100.csv --coherence partial,correlated --definition band_rms_4_20
-  railride sweep --vehicle data/vehicles/shinkansen100.csv --set ks=1.5e6 --points F --speeds-kmh 180,270,300
-
-A spectrum CSV must cover n = f/v for the 0.1-100 Hz ride band at every speed
-(data/track/example_user_spectrum.csv, 1e-4 to 20 cycle/m, serves 18-3600 km/h).
-""",
-    "data": """examples:
-  railride data                                  # the folder (vehicles/, track/, targets/, ...)
-  railride data vehicles/shinkansen100.csv       # one file, e.g. as a --vehicle argument
-  cp "$(railride data vehicles/shinkansen100.csv)" mycar.csv   # a copy to edit
-
-The files' provenance: data/README.md in the folder.
-""",
-    "simulate": """examples:
-  railride simulate --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --track-km 20 --seed 1 --points "A;F" --out run.csv.gz
-  railride simulate --vehicle data/vehicles/shinkansen100.csv --duration-s 600 --summary indices.csv --out run.csv.gz
-  railride simulate --vehicle data/vehicles/shinkansen100.csv --quantity roll --points C --duration-s 120 --out roll.csv
-  railride simulate --vehicle data/vehicles/shinkansen100.csv --speed-kmh 300 --profile rails.csv.gz --points C --summary indices.csv --out run.csv.gz
-
-The record is one period of a periodic rail profile (steady state from its first sample); the
-EN 12299 indices of the record and their frequency-domain estimates go to stderr.
-""",
-}
-
-
-def _spectrum_help() -> str:
-    from .track import SPECTRUM_NAMES
-
-    return f"track spectrum: one of {', '.join(SPECTRUM_NAMES)}, or a CSV path (railride.track.from_csv)"
-
-
-def _add_command(sub, name: str, help_text: str):
-    return sub.add_parser(
-        name, help=help_text, description=help_text, epilog=_EPILOG.get(name), formatter_class=_Help
-    )
-
-
-# ---------------------------------------------------------------------------- shared options
-def _spectrum_arg(p) -> None:
-    p.add_argument("--spectrum", default="fra6", help=_spectrum_help())
-
-
-def _coherence_arg(p, several: bool = False) -> None:
-    from .track import COHERENCE_MODELS
-
-    names = ", ".join(COHERENCE_MODELS)
-    if several:
-        p.add_argument(
-            "--coherence",
-            type=_argtype(_parse_coherences, "--coherence"),
-            default="all",
-            help=f"'all' or comma-separated rail coherence models: {names}",
-        )
-    else:
-        p.add_argument(
-            "--coherence",
-            default="partial",
-            choices=COHERENCE_MODELS,
-            help=f"rail coherence model: {names}",
-        )
-
-
-def _speed_arg(p) -> None:
-    p.add_argument(
-        "--speed-kmh",
-        type=_number("--speed-kmh", 0.0, MAX_SPEED_KMH, "km/h"),
-        default=300.0,
-        help=f"train speed, km/h (0 < v <= {MAX_SPEED_KMH:g})",
-    )
-
-
-def _speeds_arg(p, default: str) -> None:
-    p.add_argument(
-        "--speeds-kmh",
-        type=_argtype(_parse_speeds_kmh, "--speeds-kmh"),
-        default=default,
-        help=f"'first:last:step' (last included when on the step) or a comma-separated list, "
-        f"km/h; at most {MAX_SPEEDS} speeds, 0 < v <= {MAX_SPEED_KMH:g}",
-    )
-
-
-def _points_args(p, help_text: str = "';'-separated point names or x,y pairs in m") -> None:
-    p.add_argument("--points", default="A;B;C;D;E;F", help=help_text)
-    p.add_argument("--points-file", help="named floor points CSV (default: <vehicle>_points.csv)")
-
-
-def _quantity_arg(p) -> None:
-    p.add_argument(
-        "--quantity",
-        default="vertical",
-        choices=("vertical", "roll"),
-        help="vertical acceleration (m/s^2) or roll acceleration (rad/s^2): vertical, roll",
-    )
-
-
-def _band_args(p, f_min: float, f_max: float, what: str = "frequency") -> None:
-    p.add_argument(
-        "--f-min",
-        type=_number("--f-min", 0.0, MAX_F_HZ, "Hz"),
-        default=f_min,
-        help=f"lowest {what}, Hz",
-    )
-    p.add_argument(
-        "--f-max",
-        type=_number("--f-max", 0.0, MAX_F_HZ, "Hz"),
-        default=f_max,
-        help=f"highest {what}, Hz (<= {MAX_F_HZ:g})",
-    )
-
-
-def _definition_arg(p) -> None:
-    from .ride import DEFINITIONS
-
-    p.add_argument(
-        "--definition",
-        default="wb_rms",
-        type=_argtype(
-            lambda t: check_choice("--definition", t, sorted(DEFINITIONS)), "--definition"
-        ),
-        help=f"ride index (railride.ride.DEFINITIONS): {', '.join(sorted(DEFINITIONS))}; "
-        "wb_rms is the paper's",
-    )
-
-
-def _out_arg(
-    p, flag: str = "--out", help_text: str = "CSV file to write (default: standard output)"
-):
-    p.add_argument(flag, type=_output(flag), help=help_text)
+#: The top-level help's description (plain text: the module docstring is reStructuredText).
+_DESCRIPTION = textwrap.fill(
+    "railride: ride comfort of a railway car with a flexible car body, in the frequency "
+    "domain (track spectra, rail coherence, EN 12299 ride indices). Every command writes CSV; "
+    "'railride <command> --help' shows its options, defaults and examples.",
+    width=78,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -709,7 +656,7 @@ def build_parser() -> argparse.ArgumentParser:
     -------
     argparse.ArgumentParser
     """
-    parser = _Parser(prog="railride", description=__doc__.splitlines()[0], formatter_class=_Help)
+    parser = _Parser(prog="railride", description=_DESCRIPTION, formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"railride {__version__}")
     parser.add_argument(
         "--max-memory-gb",
@@ -724,188 +671,52 @@ def build_parser() -> argparse.ArgumentParser:
         f"{budget.MAX_MINUTES:g}, or RAILRIDE_MAX_MINUTES)",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="command")
-
-    p = _add_command(sub, "modes", "natural frequencies, damping ratios and names of the modes")
-    _model_args(p)
-    _out_arg(p, "--csv", "also write the table to this CSV file")
-    p.set_defaults(func=_cmd_modes)
-
-    p = _add_command(sub, "psd", "acceleration PSD at floor points for one speed and track")
-    _model_args(p)
-    _spectrum_arg(p)
-    _coherence_arg(p)
-    _speed_arg(p)
-    _points_args(p, "';'-separated point names or x,y pairs in m, e.g. 'A;F;20.0,1.2'")
-    _quantity_arg(p)
-    _band_args(p, 0.1, 40.0)
-    _out_arg(p)
-    p.set_defaults(func=_cmd_psd)
-
-    p = _add_command(sub, "sweep", "ride index at floor points against speed (Figs. 12-15)")
-    _model_args(p)
-    _spectrum_arg(p)
-    _coherence_arg(p, several=True)
-    _speeds_arg(p, "90:396:1")
-    _points_args(p)
-    _definition_arg(p)
-    _out_arg(p)
-    p.set_defaults(func=_cmd_sweep)
-
-    p = _add_command(
-        sub, "simulate", "time-domain run over a random track: floor accelerations, EN 12299"
-    )
-    _model_args(p)
-    _spectrum_arg(p)
-    _coherence_arg(p)
-    _speed_arg(p)
-    p.add_argument(
-        "--track-km",
-        type=_number("--track-km", 0.0, 1e5, "km"),
-        help="track length, km (one period of the record); or --duration-s",
-    )
-    p.add_argument(
-        "--duration-s",
-        type=_number("--duration-s", 0.0, 1e6, "s"),
-        help="record length, s (instead of --track-km)",
-    )
-    p.add_argument("--seed", type=_count("--seed"), default=1, help="seed of the track synthesis")
-    _points_args(p)
-    _quantity_arg(p)
-    _band_args(p, 0.4, 100.0, "track frequency")
-    p.add_argument(
-        "--fs-min",
-        type=_number("--fs-min", 0.0, 1e5, "Hz"),
-        help="lowest sample rate, Hz (default 4 f_max)",
-    )
-    p.add_argument(
-        "--method",
-        default="random_phase",
-        choices=("random_phase", "gaussian"),
-        help="track synthesis: random_phase (fixed amplitudes) or gaussian",
-    )
-    p.add_argument(
-        "--start",
-        choices=("periodic", "rest"),
-        help="periodic (steady state from the first sample; the default) or rest (transient "
-        "discarded; the default with --profile)",
-    )
-    _out_arg(p, help_text="CSV file (.csv.gz: gzip) to write (default: standard output)")
-    _out_arg(p, "--summary", "CSV of the EN 12299 indices, time vs frequency domain")
-    cli_measured.add_simulate_profile_args(p, _out_arg)  # --profile, --out-profile
-    p.set_defaults(func=_cmd_simulate)
-
-    p = _add_command(sub, "map", "ride index over the whole floor and its worst point")
-    _model_args(p)
-    _spectrum_arg(p)
-    _coherence_arg(p)
-    _speeds_arg(p, "300")
-    p.add_argument(
-        "--half-width-m",
-        type=_number("--half-width-m", 0.0, 10.0, "m"),
-        help="floor half-width mapped, m (default: half the vehicle's width row)",
-    )
-    p.add_argument(
-        "--dx-m",
-        type=_number("--dx-m", 0.0, 25.0, "m"),
-        default=0.25,
-        help="map step along the car, m",
-    )
-    p.add_argument(
-        "--dy-m",
-        type=_number("--dy-m", 0.0, 5.0, "m"),
-        default=0.1,
-        help="map step across the car, m",
-    )
-    p.add_argument(
-        "--tol-m",
-        type=_number("--tol-m", 0.0, 1.0, "m"),
-        default=0.01,
-        help="the worst point is located to this, m",
-    )
-    p.add_argument("--points-file", help="named floor points CSV (default: <vehicle>_points.csv)")
-    _definition_arg(p)
-    _out_arg(p, help_text="CSV file of the map (default: standard output)")
-    _out_arg(p, "--worst-out", "CSV file of the worst point per speed")
-    p.set_defaults(func=cli_design.cmd_map)
-
-    p = _add_command(
-        sub,
-        "chart",
-        "design chart: ride index and flexible/rigid ratio over a mode parameter x speed",
-    )
-    _model_args(p)
-    p.add_argument(
-        "--parameter",
-        default="bending1.f_hz",
-        choices=("bending1.f_hz", "bending1.zeta"),
-        help="bending1.f_hz (free-free first bending frequency, Hz) or bending1.zeta",
-    )
-    p.add_argument(
-        "--values", default="6:16:0.25", help="'first:last:step' or a comma-separated list"
-    )
-    _spectrum_arg(p)
-    _coherence_arg(p)
-    _speeds_arg(p, "90:396:3")
-    _points_args(p, "candidate worst points: names or x,y in m")
-    _definition_arg(p)
-    p.add_argument(
-        "--bound",
-        type=_number("--bound", 1.0, 100.0, "-"),
-        default=1.1,
-        help="flexible/rigid ratio bound",
-    )
-    p.add_argument(
-        "--tune",
-        metavar="NAME",
-        help="absorber design chart of this --equipment body instead: --values are its mount "
-        "frequencies (Hz), --zetas its mount damping ratios; the worst index over points and "
-        "speeds per cell, the optimum marked",
-    )
-    p.add_argument("--zetas", default="0.02:0.3:0.02", help="mount damping ratios for --tune")
-    _out_arg(p, help_text="CSV file of the chart (default: standard output)")
-    _out_arg(p, "--minimum-out", "CSV file of the minimum frequency per speed")
-    p.set_defaults(func=cli_design.cmd_chart)
-
-    p = _add_command(sub, "explore", "interactive explorer in the browser (a local web app)")
-    p.add_argument(
-        "--vehicle",
-        help="vehicle parameter CSV; its _modes and _points files beside it (default: the "
-        "shipped series-100 car, railride data vehicles/shinkansen100.csv)",
-    )
-    p.add_argument(
-        "--modes", help="flexible-mode CSV or a mode set, UFF or CSV (default: <vehicle>_modes.csv)"
-    )
-    p.add_argument("--equipment", help="under-floor equipment CSV (bodies on mounts)")
-    p.add_argument("--port", type=_count("--port"), default=5006, help="TCP port")
-    p.add_argument(
-        "--host", default="127.0.0.1", help="address to listen on (this machine only by default)"
-    )
-    p.add_argument("--show", action="store_true", help="open the page in the default browser")
-    p.add_argument(
-        "--blas-threads",
-        type=_count("--blas-threads"),
-        default=1,
-        help="BLAS threads of the server (0: numpy's default)",
-    )
-    p.set_defaults(func=_cmd_explore)
-
-    p = _add_command(sub, "data", "path of the data files railride ships (vehicles, spectra)")
-    p.add_argument(
-        "relative",
-        nargs="?",
-        help="a file inside the data folder, e.g. vehicles/shinkansen100.csv (default: print "
-        "the folder itself)",
-    )
-    p.set_defaults(func=_cmd_data)
-    cli_measured.add_commands(sub, _add_command, _out_arg, _number)  # comfort, track
+    for name, help_text, add_options, run in _COMMANDS:
+        p = _add_command(sub, name, help_text)
+        add_options(p)
+        p.set_defaults(func=run)
     return parser
 
 
+#: Input-file options (dests): an output option naming the same file would overwrite it.
+INPUT_DESTS = ("record", "profile", "vehicle", "modes", "equipment", "points_file", "spectrum")
+#: Figure formats ``save_figure`` writes (matplotlib's, without importing it).
+FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg")
+FIGURE_SUFFIXES += (".jpeg", ".tif", ".tiff", ".webp", ".gif", ".avif", ".pgf", ".raw", ".rgba")
+
+
 def _check_outputs(args) -> None:
-    """Every output-path option (dest ``out``, ``csv``, ``out_*``) checked before computing."""
-    for dest, value in vars(args).items():
+    """Every output-path option (dest ``out``, ``csv``, ``out_*``) checked before computing:
+    writable, not one of the inputs nor another output, a figure's format known."""
+    options = vars(args)
+    seen: dict[str, str] = {}
+    for dest in INPUT_DESTS:
+        value = options.get(dest)
+        if isinstance(value, (str, Path)) and Path(value).is_file():
+            seen[os.path.realpath(value)] = dest
+    for dest, value in options.items():
         if (dest in OUTPUT_DESTS or dest.startswith("out_")) and isinstance(value, (str, Path)):
             io.check_target(value)
+            flag = "--" + dest.replace("_", "-")
+            real = os.path.realpath(value)
+            if real in seen:
+                other = "--" + seen[real].replace("_", "-")
+                why = (
+                    "writing it would replace that input"
+                    if seen[real] in INPUT_DESTS
+                    else "both would write it"
+                )
+                raise io.OutputError(
+                    f"{flag} {str(value)!r}: the same file as {other}: {why}; give another "
+                    "file name"
+                )
+            seen[real] = dest
+            if "figure" in dest and Path(value).suffix.lower() not in FIGURE_SUFFIXES:
+                raise io.OutputError(
+                    f"{flag} {str(value)!r}: unknown figure format "
+                    f"{Path(value).suffix or '(no suffix)'!r}; expected one of "
+                    f"{', '.join(FIGURE_SUFFIXES)}"
+                )
 
 
 def _one_line(exc: BaseException) -> str:
@@ -935,6 +746,7 @@ def main(argv: list[str] | None = None) -> int:
     io.raise_on_sigterm()  # SIGTERM, like Ctrl-C, removes the temporary file being written
     try:
         _check_outputs(args)
+        _default_vehicle(args)
         if command in ("psd", "sweep", "simulate", "chart") and not args.points_file:
             default = Path(args.vehicle).with_name(Path(args.vehicle).stem + "_points.csv")
             args.points_file = str(default) if default.is_file() else None

@@ -10,8 +10,20 @@ import argparse
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-__all__ = ["add_commands", "add_simulate_profile_args", "simulate_over_profile"]
+if TYPE_CHECKING:
+    from .model import Model
+    from .simulate import TrackRun
+
+__all__ = [
+    "add_simulate_profile_args",
+    "comfort_options",
+    "run_comfort",
+    "run_track_estimate",
+    "simulate_over_profile",
+    "track_options",
+]
 
 _EPILOG = {
     "comfort": """examples:
@@ -33,17 +45,48 @@ The profile: x_m (m, uniform) and z_right_m, z_left_m (m). The spectrum CSV (Wel
 }
 
 
+def _read_as_option(read: Callable, path: str, flag: str):
+    """``read(path)``, its errors naming the option: ``record 'x.csv': ...`` becomes
+    ``--record 'x.csv': ...`` (same type, one line)."""
+    try:
+        return read(path)
+    except ValueError as exc:
+        text = str(exc)
+        word = flag.lstrip("-")
+        if not text.startswith(word + " "):
+            raise
+        raise type(exc)(f"--{text}") from None
+
+
 def _stem_path(path: str, suffix: str) -> Path:
     p = Path(path)
     return p.with_name(p.stem + suffix)
 
 
-def _cmd_comfort(args) -> int:
-    from . import records
+def run_comfort(args: argparse.Namespace) -> int:
+    """``railride comfort --record``: the record's indices, blocks and figures.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status 0.
+    """
+    from . import progress, records
     from .cli import write_csv_atomic
     from .io import save_figure
 
-    evaluations = records.evaluate_file(args.record, args.variant, args.periodic)
+    evaluations = _read_as_option(
+        lambda path: records.evaluate_file(
+            path, args.variant, args.periodic, progress.printer("railride comfort", "points")
+        ),
+        args.record,
+        "--record",
+    )
     table = records.summary_table(evaluations)
     if args.out:
         write_csv_atomic(table, args.out)
@@ -74,13 +117,36 @@ def _cmd_comfort(args) -> int:
     return 0
 
 
-def _cmd_track(args) -> int:
+def run_track_estimate(args: argparse.Namespace) -> int:
+    """``railride track --profile``: the profile's spectrum and FRA fit.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status 0.
+
+    Raises
+    ------
+    ValueError
+        For a ``--segment-m`` the profile cannot hold (the message names the option).
+    """
     from . import profile
     from .cli import write_csv_atomic
     from .io import save_figure
 
-    prof = profile.read_profile(args.profile)
-    est = profile.estimate(prof, args.segment_m)
+    prof = _read_as_option(profile.read_profile, args.profile, "--profile")
+    try:
+        est = profile.estimate(prof, args.segment_m)
+    except ValueError as exc:  # name the option the user typed
+        text = str(exc)
+        if not text.startswith("segment_m = "):
+            raise
+        raise type(exc)("--segment-m = " + text.split(" = ", 1)[1]) from None
     fit = profile.fit_fra(est)
     table = profile.spectrum_table(est, fit)
     write_csv_atomic(table, args.out)
@@ -103,23 +169,16 @@ def _cmd_track(args) -> int:
     return 0
 
 
-def add_commands(
-    sub: argparse._SubParsersAction,
-    add_command: Callable[..., argparse.ArgumentParser],
-    out_arg: Callable[..., None],
-    number: Callable[..., Callable[[str], float]],
-) -> None:
-    """Add ``comfort`` and ``track`` to the ``railride`` sub-parsers.
+def comfort_options(p: argparse.ArgumentParser, out_arg: Callable[..., None]) -> None:
+    """The options of ``railride comfort`` (a row of :data:`railride.cli._COMMANDS`).
 
     Parameters
     ----------
-    sub : argparse._SubParsersAction
-        The sub-parsers.
-    add_command, out_arg, number : callable
-        :mod:`railride.cli`'s helpers (a command with examples, an output option, a bounded
-        number).
+    p : argparse.ArgumentParser
+        The ``comfort`` parser.
+    out_arg : callable
+        :mod:`railride.cli`'s output-option helper.
     """
-    p = add_command(sub, "comfort", "EN 12299 / ISO 2631-1 evaluation of a measured ride record")
     p.epilog = _EPILOG["comfort"]
     p.add_argument("--record", required=True, help="record CSV (.csv.gz: gzip)")
     p.add_argument(
@@ -136,9 +195,22 @@ def add_commands(
     out_arg(p, help_text="CSV of the indices, point,quantity,value,unit (default: stdout)")
     out_arg(p, "--out-blocks", "CSV of the 5 s block r.m.s. values per point")
     out_arg(p, "--out-figure", "figure of Cc(t) and the PSD (.png/.pdf; data as _cc/_psd CSVs)")
-    p.set_defaults(func=_cmd_comfort)
 
-    p = add_command(sub, "track", "track spectrum estimated from a measured rail-level profile")
+
+def track_options(
+    p: argparse.ArgumentParser,
+    out_arg: Callable[..., None],
+    number: Callable[..., Callable[[str], float]],
+) -> None:
+    """The options of ``railride track`` (a row of :data:`railride.cli._COMMANDS`).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The ``track`` parser.
+    out_arg, number : callable
+        :mod:`railride.cli`'s helpers (an output option, a bounded number).
+    """
     p.epilog = _EPILOG["track"]
     p.add_argument("--profile", required=True, help="profile CSV: x_m, z_right_m, z_left_m (m)")
     p.add_argument(
@@ -147,10 +219,9 @@ def add_commands(
         default=1024.0,
         help="Welch segment length, m",
     )
-    p.add_argument("--out", required=True, help="spectrum CSV to write (a --spectrum file)")
+    out_arg(p, help_text="spectrum CSV to write (a --spectrum file)", required=True)
     out_arg(p, "--out-fit", "CSV of the fitted FRA parameters and their standard errors")
     out_arg(p, "--out-figure", "figure of the estimate, band, fit and FRA classes (.png/.pdf)")
-    p.set_defaults(func=_cmd_track)
 
 
 def add_simulate_profile_args(p: argparse.ArgumentParser, out_arg: Callable[..., None]) -> None:
@@ -177,7 +248,7 @@ def add_simulate_profile_args(p: argparse.ArgumentParser, out_arg: Callable[...,
     )
 
 
-def write_run_profile(run: object, path: str) -> None:
+def write_run_profile(run: TrackRun, path: str) -> None:
     """The rails of a synthesised run as a ``--profile`` file (17 significant digits)."""
     from .profile import write_profile
     from .simulate_profile import profile_of_run
@@ -188,7 +259,7 @@ def write_run_profile(run: object, path: str) -> None:
 
 def simulate_over_profile(
     args: argparse.Namespace,
-    build: Callable[[argparse.Namespace], object],
+    build: Callable[[argparse.Namespace], Model],
     parse_points: Callable[..., dict],
 ) -> int:
     """``railride simulate --profile``: the run over the profile, its record and its indices.
@@ -211,10 +282,10 @@ def simulate_over_profile(
         For --track-km, --duration-s or --out-profile given with --profile (the record covers
         the profile, which is the input).
     """
-    from . import progress, records, simulate
+    from . import budget, progress, records, simulate
     from .cli import write_csv_atomic
     from .profile import read_profile
-    from .simulate_profile import run_profile
+    from .simulate_profile import check_profile_file_run, run_profile
     from .units import kmh_to_m_s
 
     if args.track_km is not None or args.duration_s is not None:
@@ -227,20 +298,42 @@ def simulate_over_profile(
             f"--profile with --out-profile {args.out_profile!r}: the profile is the input "
             f"({args.profile!r}); --out-profile writes the rails of a synthesised run"
         )
-    prof = read_profile(args.profile)
     model = build(args)
     points = parse_points(args.points, args.points_file, model.vehicle)
     v = kmh_to_m_s(args.speed_kmh)
-    run = run_profile(
-        model,
-        prof,
-        v,
-        points,
-        quantity=args.quantity,
-        fs_min_hz=args.fs_min,
-        start=args.start or "rest",
-        progress=progress.printer("railride simulate", "samples"),
-    )
+    try:
+        # the run's size from the file's size, before the file is read
+        check_profile_file_run(model, args.profile, v, len(points), args.fs_min)
+        prof = _read_as_option(read_profile, args.profile, "--profile")
+        run = run_profile(
+            model,
+            prof,
+            v,
+            points,
+            quantity=args.quantity,
+            fs_min_hz=args.fs_min,
+            start=args.start or "rest",
+            progress=progress.printer("railride simulate", "samples"),
+        )
+    except budget.ResourceError as exc:  # name the options the user typed
+        text = str(exc)
+        for head in (
+            f"--profile {args.profile!r}: ",
+            f"profile {str(Path(args.profile))!r} at v_m_s = ",
+            f"profile {args.profile} at v_m_s = ",
+        ):
+            if text.startswith(head):
+                text = text[len(head) :]
+                text = text.split(": ", 1)[1] if head.endswith("= ") else text
+                break
+        raise budget.ResourceError(
+            f"--profile {args.profile!r} at --speed-kmh {args.speed_kmh:g}: {text}"
+        ) from None
+    except ValueError as exc:  # "profile <file>: too short ..." names the option
+        text = str(exc)
+        if not text.startswith("profile "):
+            raise
+        raise type(exc)(f"--profile {args.profile!r}: {text.split(': ', 1)[1]}") from None
     print(
         f"# profile {args.profile}: {prof.length_m / 1000:.6g} km at {prof.dx_m:g} m, "
         f"{args.speed_kmh:g} km/h, fs = {run.fs_hz:.6g} Hz, {run.n_samples} samples x "

@@ -40,12 +40,15 @@ import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from ._checks import ParameterError, check_instance, check_path
+
+if TYPE_CHECKING:
+    from .modeset import ModeSet
 
 __all__ = [
     "MODE_SPEC",
@@ -397,7 +400,7 @@ class Vehicle:
     modes: tuple[FlexibleMode, ...] = field(default=())
     source: str = "<code>"
     plausibility: bool = True
-    mode_set: object = None
+    mode_set: ModeSet | None = None
     equipment: tuple = ()
 
     def __post_init__(self) -> None:
@@ -574,7 +577,7 @@ class Vehicle:
         """Bogie wheelbase 2*Lw (m)."""
         return 2.0 * self.Lw
 
-    def with_(self, **changes: object) -> Vehicle:
+    def with_(self, **changes: Any) -> Vehicle:
         """A copy with some fields changed, validated again.
 
         Parameters
@@ -590,7 +593,12 @@ class Vehicle:
         return replace(self, **changes)
 
 
-def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle:
+def _field(name: str, value: float) -> dict[str, Any]:
+    """``{name: value}`` as keyword arguments of :func:`dataclasses.replace` (a float field)."""
+    return {name: value}
+
+
+def with_overrides(vehicle: Vehicle, overrides: Mapping[str, Any]) -> Vehicle:
     """A copy of ``vehicle`` with parameters changed, validated like a file (design studies).
 
     Parameters
@@ -618,7 +626,7 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
     check_instance("vehicle", vehicle, Vehicle, "a railride.parameters.Vehicle (load_vehicle)")
     check_instance("overrides", overrides, Mapping, "a mapping of parameter name to value")
     source = f"{vehicle.source} with overrides"
-    scalars: dict[str, float] = {}
+    scalars: dict[str, Any] = {}  # field name -> value (float fields)
     modes = {(m.kind, m.order): m for m in vehicle.modes}
     valid = f"a key among {', '.join(PARAMETER_SPEC)} or '<kind><order>.f_hz|zeta' with kind in {_MODE_KINDS}"
     from .carbody import ExtraOverrides
@@ -661,7 +669,7 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
                 raw,
                 f"a mode of the vehicle: {sorted(f'{k}{o}' for k, o in modes)}",
             )
-        modes[kind, int(order)] = replace(mode, **{fld: value})
+        modes[kind, int(order)] = replace(mode, **_field(fld, value))
     return replace(
         vehicle, **scalars, modes=tuple(modes.values()), **extras.fields(), source=source
     )
@@ -669,7 +677,7 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, object]) -> Vehicle
 
 def moved_points(
     points: Mapping[str, FloorPoint],
-    overrides: Mapping[str, object],
+    overrides: Mapping[str, Any],
     vehicle: Vehicle | None = None,
 ) -> dict[str, FloorPoint]:
     """A copy of ``points`` with coordinates changed.
@@ -719,7 +727,7 @@ def moved_points(
             raise _fail("points", f"override {key!r}", raw, "a number in m") from None
         if not math.isfinite(value):
             raise _fail("points", f"override {key!r}", raw, "a finite position in m")
-        moved = replace(out[name], **{fld: value})
+        moved = replace(out[name], **_field(fld, value))
         if vehicle is not None:
             vehicle.check_floor(moved.x_m, moved.y_m, f"points: override {key!r}")
         out[name] = moved
@@ -727,10 +735,23 @@ def moved_points(
 
 
 # ---------------------------------------------------------------------------- loading
+#: Size of a vehicle, analytic modes or floor-points table at most, bytes (the shipped ones
+#: are 0.4-2 kB): a large file given by mistake (a record, a profile) is refused before it is
+#: read instead of being parsed for seconds to say a column is missing.
+MAX_TABLE_BYTES = 1 << 20
+
+
 def _read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
     if not path.is_file():
         what = "is a directory, not a file" if path.is_dir() else "file not found"
         raise ParameterError(f"{path}: {what}")
+    size = path.stat().st_size
+    if size > MAX_TABLE_BYTES:
+        raise ParameterError(
+            f"{path}: {size:,} bytes: expected a table of columns {list(required)} of at "
+            f"most {MAX_TABLE_BYTES:,} bytes (is it the right file? a mode set of "
+            "nodes and shapes is a CSV with columns node and w, or UFF)"
+        )
     try:
         table = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
     except pd.errors.EmptyDataError:
@@ -817,7 +838,7 @@ def load_modes(path: str | Path, plausibility: bool = True) -> tuple[FlexibleMod
     path = check_path("modes", path)
     table = _read_csv(path, ("kind", "order", "f_hz", "zeta"))
     modes = []
-    for i, row in table.iterrows():
+    for i, (_, row) in enumerate(table.iterrows()):
         what = f"row {i + 2}"
         order = _number(path, f"{what}: 'order'", row["order"])
         if order != int(order):
@@ -884,8 +905,8 @@ def load_vehicle(
     if rigid and modes is not None:
         raise ValueError(f"modes = {str(modes)!r} and rigid=True: give one or the other")
     table = _read_csv(path, ("symbol", "value", "unit"))
-    values: dict[str, float] = {}
-    for i, row in table.iterrows():
+    values: dict[str, Any] = {}  # floats, keyword arguments of Vehicle
+    for i, (_, row) in enumerate(table.iterrows()):
         symbol = row["symbol"].strip()
         what = f"row {i + 2}, parameter {symbol!r}"
         if symbol not in PARAMETER_SPEC:
@@ -964,7 +985,7 @@ def load_points(path: str | Path, vehicle: Vehicle | None = None) -> dict[str, F
         check_instance("vehicle", vehicle, Vehicle, "a railride.parameters.Vehicle or None")
     table = _read_csv(path, ("name", "x_m", "y_m"))
     points: dict[str, FloorPoint] = {}
-    for i, row in table.iterrows():
+    for i, (_, row) in enumerate(table.iterrows()):
         name = row["name"].strip()
         if not name:
             raise _fail(str(path), f"row {i + 2}: 'name'", name, "a non-empty name")

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -40,6 +41,7 @@ from .response import (
     wheel_transfer,
 )
 from .track import TrackSpectrum
+from .units import KMH_PER_M_S
 
 __all__ = [
     "DEFINITIONS",
@@ -232,7 +234,7 @@ def ride_grid(
     f_max: float = 100.0,
     v_min_m_s: float | None = None,
     delay_rtol: float = DELAY_RTOL,
-    **kw: object,
+    **kw: Any,
 ) -> FrequencyGrid:
     """Peak-resolving grid for ride indices.
 
@@ -398,7 +400,7 @@ def ride_sweep(
             "coherence": np.repeat(np.array(list(ms), dtype=object), npt * nv),
             "point": np.tile(np.repeat(np.array(names, dtype=object), nv), nc),
             "v_m_s": v_col,
-            "v_kmh": v_col * 3.6,
+            "v_kmh": v_col * KMH_PER_M_S,
             "index": values.transpose(0, 2, 1).ravel(),
             "definition": definition,
             "unit": d.unit,
@@ -414,7 +416,7 @@ def _check_grid(grid) -> None:
 
 
 def frequency_grid(
-    models: Iterable[Model], f_min_hz: float, f_max_hz: float, **options: object
+    models: Iterable[Model], f_min_hz: float, f_max_hz: float, **options: Any
 ) -> FrequencyGrid:
     """A :func:`~railride.grid.peak_grid` refined around the poles of all ``models``.
 

@@ -111,7 +111,7 @@ def _design(name: str, fs: float, variant: str | None) -> np.ndarray:
     z_inv = np.exp(-s / fs)
     u = 1.0 - z_inv
     target = np.ones_like(s)
-    poles_s = []
+    poles_s: list[complex] = []
     for b, a, _ in stages:
         target = target * np.polyval(b, s) / np.polyval(a, s)
         poles_s.extend(np.roots(a))

@@ -108,7 +108,7 @@ def test_importing_the_engine_loads_no_replication_module():
 
 
 #: The house rule's "no module over about 1,000 lines": 1,000 with the 5 % that "about" allows
-#: (a module past it is split by concept, as cli.py into cli_design.py and cli_measured.py).
+#: (a module past it is split by concept, as cli.py into _cli_options.py and cli_measured.py).
 MAX_MODULE_LINES = 1050
 
 

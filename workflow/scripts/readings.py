@@ -60,7 +60,14 @@ def grid(spec):
 
 
 y_values = grid(sm.params.y_scan)
-y_frame = S.y_scan(bank, default or PIPELINE_READING, claims, y_values, memo.deps)
+y_frame = S.y_scan(
+    bank,
+    default or PIPELINE_READING,
+    claims,
+    y_values,
+    memo.deps,
+    progress=progress.printer("readings y scan", "y values"),
+)
 phases["fine y scan"] = time.process_time() - t1
 t1 = time.process_time()
 yj = sm.params.y_joint
@@ -114,7 +121,9 @@ write_text(SR.render_scan_markdown(summary), sm.output.summary)
 matrix = S.scan_matrix(scan)
 write_csv(matrix, sm.output.data)
 with matplotlib.rc_context(fname=sm.input.style):
-    fig = P.readings_scan(matrix)
+    labels = pd.read_csv(sm.input.claim_labels, keep_default_na=False)
+    short = dict(zip(labels["id"], labels["label"]))
+    fig = P.readings_scan(matrix, short)
     freeze_layout(fig)  # one layout for both files, not one per save
     save_figure(fig, [sm.output.png, sm.output.pdf])
 log.info(

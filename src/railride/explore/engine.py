@@ -23,7 +23,9 @@ from __future__ import annotations
 
 import io
 import math
+import os
 import time
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -54,20 +56,27 @@ from ..response import (
     wheelset_distances,
 )
 from ..ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_index_weight
+from ..units import KMH_PER_M_S
 
 __all__ = [
     "BODIES",
     "RESOLUTION_LIMIT",
     "SPEEDS_M_S",
+    "STATE_KEYS",
     "DesignResult",
     "Explorer",
+    "checked_speed_range",
     "curves_table",
     "design_controls",
     "design_value",
+    "mode_line_labels",
     "modes_table",
+    "parameter_value",
     "parse_assignment",
     "psd_table",
     "resolution_ratio",
+    "short_message",
+    "state_from_query",
     "to_csv_text",
     "vehicle_table",
 ]
@@ -172,6 +181,14 @@ class _Slot:
     weight: np.ndarray = field(repr=False)
     wk: np.ndarray = field(repr=False)
     built_s: float = 0.0
+    _index_weights: dict = field(default_factory=dict, repr=False)
+
+    def index_weight(self, definition: str) -> np.ndarray:
+        """``|W|^2`` and band of a ride-index definition on the grid (kept per definition;
+        the grid has every definition's band limits as panel edges, :func:`ride_grid`)."""
+        if definition not in self._index_weights:
+            self._index_weights[definition] = ride_index_weight(definition, self.grid.f_hz)
+        return self._index_weights[definition]
 
 
 @dataclass(frozen=True, eq=False)
@@ -179,9 +196,10 @@ class _BodyState:
     model: Model
     grid: FrequencyGrid
     wt: WheelTransfer
-    weight: np.ndarray  # |Wb|^2 and band of the ride index on the grid
+    weight: np.ndarray  # |Wb|^2 and band of the paper's index on the grid (the comfort table)
     wk: np.ndarray  # |Wk|^2 on the grid (ISO 2631-1 vertical)
-    ms: dict  # coherence -> (Nv,) mean squares
+    ms: dict  # coherence -> (Nv,) mean squares of the chosen definition
+    index_weight: np.ndarray  # |W|^2 and band of the chosen definition on the grid
 
 
 @dataclass(frozen=True, eq=False)
@@ -203,6 +221,8 @@ class DesignResult:
         :func:`railride.frf.modes` of the flexible model.
     rebuilt : int
         Grids (and kernels) built for this design (0 on the fast path).
+    definition : str
+        The ride index's definition (:data:`railride.ride.DEFINITIONS`).
     """
 
     vehicle: Vehicle
@@ -213,9 +233,10 @@ class DesignResult:
     bodies: dict
     modes: pd.DataFrame
     rebuilt: int
+    definition: str = PAPER_DEFINITION
 
     def index(self, body: str, coherence: str) -> np.ndarray:
-        """Ride index (:data:`railride.ride.PAPER_DEFINITION`) against speed.
+        """Ride index (of :attr:`definition`) against speed.
 
         Parameters
         ----------
@@ -227,9 +248,9 @@ class DesignResult:
         Returns
         -------
         ndarray (Nv,)
-            The index, m/s^2.
+            The index, in the definition's unit (m/s^2 for the paper's).
         """
-        return DEFINITIONS[PAPER_DEFINITION].from_mean_square(self.bodies[body].ms[coherence])
+        return DEFINITIONS[self.definition].from_mean_square(self.bodies[body].ms[coherence])
 
     def psd(self, body: str, v_m_s: float, coherence: str) -> tuple[np.ndarray, np.ndarray]:
         """Vertical acceleration PSD at one speed.
@@ -435,7 +456,13 @@ class Explorer:
         return tuple(self._slots)
 
     # ------------------------------------------------------------------ evaluation
-    def evaluate(self, overrides: dict, point: FloorPoint, spectrum: str = "fra6") -> DesignResult:
+    def evaluate(
+        self,
+        overrides: dict,
+        point: FloorPoint,
+        spectrum: str = "fra6",
+        definition: str = PAPER_DEFINITION,
+    ) -> DesignResult:
         """Ride index, PSD inputs and modes of one design at one point on one spectrum.
 
         Parameters
@@ -446,6 +473,9 @@ class Explorer:
             Floor point (x, y in m).
         spectrum : str
             Track spectrum name (:data:`railride.track.SPECTRUM_NAMES`) or CSV path.
+        definition : str
+            Ride-index definition (:data:`railride.ride.DEFINITIONS`; the same grid and kernel
+            serve every one: only the contraction's weight changes).
 
         Raises
         ------
@@ -460,11 +490,13 @@ class Explorer:
         if not isinstance(point, FloorPoint):
             raise TypeError(f"point = {point!r}: expected a railride.parameters.FloorPoint")
         _spectrum(spectrum)  # an unknown name raises before any work
+        if definition not in DEFINITIONS:
+            raise ValueError(
+                f"ride index definition = {definition!r}: expected one of {sorted(DEFINITIONS)}"
+            )
         models = {"flexible": build_model(vehicle), "rigid": build_model(vehicle, 0, 0)}
         table = modes(models["flexible"])  # refuses non-physical eigenvalues and damping
-        row = {"flexible": None, "rigid": None}
-        for body, model in models.items():
-            row[body] = model.body_vector(point.x_m, point.y_m)
+        row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
         dist = tuple(wheelset_distances(vehicle.wheelset_x).tolist())
         slots, rebuilt = self._slots_for(models, spectrum, dist)
         bodies = {}
@@ -484,12 +516,20 @@ class Explorer:
                 slot.grid,
                 slot.kernel.spectrum,
                 self.speeds_m_s,
-                slot.weight,
+                slot.index_weight(definition),
                 kernel=slot.kernel,
             )[0]
             for j, (body, wt) in enumerate(zip(names, wts)):
                 ms = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
-                bodies[body] = _BodyState(models[body], slot.grid, wt, slot.weight, slot.wk, ms)
+                bodies[body] = _BodyState(
+                    models[body],
+                    slot.grid,
+                    wt,
+                    slot.weight,
+                    slot.wk,
+                    ms,
+                    slot.index_weight(definition),
+                )
         overrides = {k: float(v) for k, v in overrides.items()}
         return DesignResult(
             vehicle,
@@ -500,6 +540,7 @@ class Explorer:
             {b: bodies[b] for b in BODIES},
             table,
             rebuilt,
+            definition,
         )
 
 
@@ -610,8 +651,8 @@ def vehicle_table(vehicle: Vehicle, reference: Vehicle | None = None) -> pd.Data
     table = parameter_table(vehicle)
     ref = parameter_table(reference) if reference is not None else None
     sources = []
-    for i, row in table.iterrows():
-        old = None if ref is None else ref.loc[i, "value"]
+    for i, row in zip(table.index, table.to_dict("records")):
+        old = None if ref is None else ref.at[i, "value"]
         if old is None or old == row["value"]:
             sources.append(_unchanged(vehicle))
         else:
@@ -671,9 +712,9 @@ def curves_table(results: dict, coherence: str) -> pd.DataFrame:
         Columns (docs/conventions.md): ``scenario, body, spectrum, coherence, point, x_m, y_m,
         v_m_s, v_kmh, index, definition, unit``.
     """
-    d = DEFINITIONS[PAPER_DEFINITION]
     frames = []
     for scenario, res in results.items():
+        d = DEFINITIONS[res.definition]
         for body in BODIES:
             frames.append(
                 pd.DataFrame(
@@ -686,7 +727,7 @@ def curves_table(results: dict, coherence: str) -> pd.DataFrame:
                         "x_m": res.point.x_m,
                         "y_m": res.point.y_m,
                         "v_m_s": res.speeds_m_s,
-                        "v_kmh": res.speeds_m_s * 3.6,
+                        "v_kmh": res.speeds_m_s * KMH_PER_M_S,
                         "index": res.index(body, coherence),
                         "definition": d.name,
                         "unit": d.unit,
@@ -728,7 +769,7 @@ def psd_table(results: dict, v_m_s: float, coherence: str) -> pd.DataFrame:
                         "point": res.point.name,
                         "x_m": res.point.x_m,
                         "y_m": res.point.y_m,
-                        "v_kmh": v_m_s * 3.6,
+                        "v_kmh": v_m_s * KMH_PER_M_S,
                         "f_hz": f,
                         "psd_m2_s4_per_hz": psd,
                     }
@@ -754,3 +795,180 @@ def to_csv_text(frame: pd.DataFrame, float_format: str | None = "%.10g") -> str:
     buf = io.StringIO()
     frame.to_csv(buf, index=False, float_format=float_format, lineterminator="\n")
     return buf.getvalue()
+
+
+def short_message(message: str, source: str | os.PathLike[str]) -> str:
+    """An error message as the page shows it: the vehicle file's folder left out.
+
+    The library's messages name the vehicle's source, an absolute path; on the page, next
+    to the input, the file's name says enough.
+
+    Parameters
+    ----------
+    message : str
+        The library's message.
+    source : str or path-like
+        The vehicle's source (:attr:`railride.parameters.Vehicle.source`), a path possibly
+        followed by words such as "with overrides".
+
+    Returns
+    -------
+    str
+        ``message`` with every occurrence of the source's folder (and its separator) removed.
+    """
+    text = str(source)
+    cut = max(text.rfind("/"), text.rfind(os.sep))
+    if cut <= 0:
+        return message
+    folder = text[: cut + 1]
+    # the folder ends where the file's name begins: "/a/b/car.csv with overrides" -> "/a/b/"
+    return message.replace(folder, "")
+
+
+def mode_line_labels(
+    f_hz: ArrayLike, numbers: Iterable[object], names: Iterable[str], min_gap_hz: float = 0.5
+) -> list[str]:
+    """Labels of the PSD view's mode lines: one per cluster of close modes.
+
+    Modes closer than ``min_gap_hz`` to the previous one (sorted by frequency) share the
+    first one's label, e.g. "4-7: bogie bounce, bogie pitch"; the others get "". Labelled by
+    number only, the four bogie modes near 8 Hz were drawn over each other, unreadable.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        The modes' frequencies, Hz, ascending.
+    numbers : iterable
+        The modes' numbers (the modes table's ``mode``).
+    names : iterable of str
+        The modes' names, e.g. "car-body 1st bending" or "bogie pitch [++]".
+    min_gap_hz : float
+        Modes closer than this, Hz, share a label.
+
+    Returns
+    -------
+    list of str
+        One label per mode.
+    """
+    f = np.asarray(f_hz, dtype=float)
+    numbers, names = list(numbers), [str(n).split(" [")[0] for n in names]
+    labels = [""] * f.size
+    start = 0
+    for i in range(1, f.size + 1):
+        if i < f.size and f[i] - f[i - 1] < min_gap_hz:
+            continue
+        words = list(dict.fromkeys(names[start:i]))
+        first, last = numbers[start], numbers[i - 1]
+        span = f"{first}" if i - start == 1 else f"{first}-{last}"
+        labels[start] = f"{span}: {', '.join(words)}"
+        start = i
+    return labels
+
+
+def checked_speed_range(
+    limits: tuple[float, float], lo: str | float | None, hi: str | float | None
+) -> tuple[float, float]:
+    """The ride plot's speed range from texts or numbers, inside the explorer's speeds.
+
+    Parameters
+    ----------
+    limits : (float, float)
+        The explorer's slowest and fastest speed, km/h.
+    lo, hi : str, float or None
+        The range's ends, km/h (None: the limit's end).
+
+    Returns
+    -------
+    (float, float)
+        ``lo < hi``, km/h.
+
+    Raises
+    ------
+    ValueError
+        For a range outside ``limits`` or not increasing (the message names the valid one).
+    """
+    a, b = limits
+    lo_v = a if lo is None else float(lo)
+    hi_v = b if hi is None else float(hi)
+    if not a * (1 - 1e-12) <= lo_v < hi_v <= b * (1 + 1e-12):
+        raise ValueError(
+            f"speed range = {lo!r}-{hi!r} km/h: expected {a:g} <= v_min < v_max <= {b:g} "
+            "km/h (the explorer's speeds; railride explore --speeds-kmh sets them)"
+        )
+    return lo_v, hi_v
+
+
+#: Query keys of a shared state that are not design parameters.
+STATE_KEYS = (
+    "point",
+    "x_m",
+    "y_m",
+    "spectrum",
+    "coherence",
+    "ride_view",
+    "v_kmh",
+    "definition",
+    "v_min_kmh",
+    "v_max_kmh",
+)
+
+
+def state_from_query(arguments: Mapping[str, Iterable[bytes | str]]) -> dict:
+    """The explorer's state in a page address's query (a shareable link), not yet checked.
+
+    The page writes its committed state into its address (``?ks=1300000&point=F&...``); a
+    new session opened at that address starts from it. Every key but :data:`STATE_KEYS` is a
+    design parameter, as in :func:`railride.parameters.with_overrides` (checked there, with
+    its messages).
+
+    Parameters
+    ----------
+    arguments : mapping of str to iterable of bytes or str
+        The query's arguments, each key's values in order (Tornado's
+        ``request.arguments``); the last value of a key counts.
+
+    Returns
+    -------
+    dict
+        ``overrides`` (dict of parameter key to its text) and, where given, ``point``,
+        ``x_m``, ``y_m``, ``spectrum``, ``coherence``, ``ride_view``, ``v_kmh``, ``definition``
+        and the ride plot's speed range ``v_min_kmh``, ``v_max_kmh`` (texts).
+    """
+    out: dict = {"overrides": {}}
+    for key, values in arguments.items():
+        texts = [v.decode("utf-8", "replace") if isinstance(v, bytes) else str(v) for v in values]
+        if not texts:
+            continue
+        if key in STATE_KEYS:
+            out[key] = texts[-1]
+        else:
+            out["overrides"][key] = texts[-1]
+    return out
+
+
+def parameter_value(vehicle: Vehicle, key: str) -> float:
+    """A design's value of a parameter key, as :func:`railride.parameters.with_overrides` names it.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The design.
+    key : str
+        A symbol of :data:`railride.parameters.PARAMETER_SPEC` (value in its SI unit),
+        ``"<mode>.f_hz|zeta"`` for a flexible mode, analytic or of a tabulated set (Hz, or the
+        damping ratio), or ``"<body>.<field>"`` for an equipment body (its unit).
+
+    Returns
+    -------
+    float
+        The value (:func:`design_value`).
+
+    Raises
+    ------
+    KeyError
+        For a key the design does not have.
+    """
+    try:
+        return design_value(vehicle, key)
+    except (AttributeError, ValueError):
+        raise KeyError(f"parameter {key!r}: the design has no such parameter") from None

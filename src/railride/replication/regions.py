@@ -53,10 +53,10 @@ def y_dependent(y_frame: pd.DataFrame) -> list[str]:
     list of str
         Claim ids, in the scan's order.
     """
-    out = []
+    out: list[str] = []
     for cid, part in y_frame.groupby("id", sort=False):
         if part["value"].nunique() > 1:
-            out.append(cid)
+            out.append(str(cid))
     return out
 
 
@@ -113,10 +113,12 @@ def joint_y_scan(
             & scan_frame["speed_step_m_s"].isin(steps)
             & scan_frame["y_side_m"].astype(float).isin(ys)
         ]
-        for r in part.to_dict("records"):
-            cid = r["id"]
-            key = (cid, float(r["y_side_m"])) + tuple(r[f] for f in deps[cid] if f != "y_side_m")
-            cache[key] = (r["value"], bool(r["pass"]), float(r["error"]))
+        for rec in part.to_dict("records"):
+            cid = rec["id"]
+            key = (cid, float(rec["y_side_m"])) + tuple(
+                rec[f] for f in deps[cid] if f != "y_side_m"
+            )
+            cache[key] = (rec["value"], bool(rec["pass"]), float(rec["error"]))
     # the claims that read only sweeps: every (combination, y) not taken from the level scan
     # at once, per speed grid (evaluate_lanes); the others one combination and y at a time
     lane_items = lane_claims(items)
@@ -134,22 +136,22 @@ def joint_y_scan(
             if keys:
                 if r not in bases:
                     bases[r] = ReadingContext(bank, r)
-                ctx = bases[r].at_side_wall_y(float(y))
-                todo.setdefault(ctx._speeds.tobytes(), []).append((ctx, keys))
+                at_y = bases[r].at_side_wall_y(float(y))
+                todo.setdefault(at_y._speeds.tobytes(), []).append((at_y, keys))
     for group in todo.values():
         need = {k[0] for _, keys in group for k in keys}
         res = evaluate_lanes([c for c, _ in group], [it for it in lane_items if it[0] in need])
         for j, (_, keys) in enumerate(group):
             for key in keys:
-                fmt, ok, err, _ = res[key[0]]
-                cache[key] = (fmt[j], bool(ok[j]), float(err[j]))
+                lane_fmt, lane_ok, lane_err, _ = res[key[0]]
+                cache[key] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
     for r in combos:
         levels = r.as_dict()
         suffix = {it[0]: tuple(levels[f] for f in deps[it[0]] if f != "y_side_m") for it in items}
         other_levels = [(cols[f], levels[f]) for f in others]
         for y in y_values_m:
-            ctx = None  # one context per combination and y
+            ctx: ReadingContext | None = None  # one context per combination and y
             for cid, fn, ref, op, tol in items:
                 key = (cid, float(y)) + suffix[cid]
                 if key not in cache:
@@ -276,8 +278,8 @@ def classify(
     for cid, lv in levels.iterrows():
         mine = at.get(cid, empty)
         ok_lv = scan_pass[mine]
-        jpart = joint.iloc[jat.get(cid, empty)] if joint is not None else None
-        has_y = jpart is not None and len(jpart) > 0
+        jpart = joint.iloc[jat.get(cid, empty)] if joint is not None else pd.DataFrame()
+        has_y = len(jpart) > 0
         ok_all = np.concatenate([ok_lv, jpart["pass"].to_numpy(bool)]) if has_y else ok_lv
         n, N = int(ok_all.sum()), ok_all.size
         cls = "robust" if n == N else ("irreconcilable" if n == 0 else "reading-dependent")

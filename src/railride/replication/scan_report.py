@@ -180,13 +180,14 @@ def render_headline(s: ScanSummary) -> str:
         at = s.at_default()
         vals = []
         for cid in id_ids:
-            ref = paper_values(s.claims.set_index("id").at[cid, "paper_value"])[0]
+            ref = paper_values(str(s.claims.set_index("id").at[cid, "paper_value"]))[0]
             ours = float(str(at.at[cid, "value"]).split(";")[0])
             vals.append(
                 f"{_IDENT_NAMES.get(cid, cid)} {ours:.3f} (paper {ref:g}, {100 * (ours / ref - 1):+.1f} %)"
             )
         nr = s.noise_row("identified set")
         na = s.noise_row("all readings")
+        assert row is not None and na is not None  # a default, and the all-readings row
         lines += [
             (
                 "Default reading, chosen inside the set without looking at the independent claims "
