@@ -97,7 +97,8 @@ def joint_y_scan(
         Tidy: the factor levels (``y_side_m`` empty), ``y_m``, ``id``, ``value``, ``pass``,
         ``error``.
     """
-    from .scan import ReadingContext, _claim_list, _fmt  # the scan's own context and format
+    from .lanes import _fmt, evaluate_lanes, lane_claims
+    from .scan import ReadingContext, _claim_list  # the scan's own context and claim list
 
     readings = all_readings() if readings is None else list(readings)
     items = [it for it in _claim_list(claims) if it[0] in set(ids)]
@@ -118,26 +119,51 @@ def joint_y_scan(
                 rec[f] for f in deps[cid] if f != "y_side_m"
             )
             cache[key] = (rec["value"], bool(rec["pass"]), float(rec["error"]))
+    # the claims that read only sweeps: every (combination, y) not taken from the level scan
+    # at once, per speed grid (evaluate_lanes); the others one combination and y at a time
+    lane_items = lane_claims(items)
+    lane_ids = {it[0] for it in lane_items}
+    bases: dict[Reading, ReadingContext] = {}
+    todo: dict[bytes, list[tuple[ReadingContext, list[tuple]]]] = {}
+    for r in combos:
+        levels = r.as_dict()
+        for y in y_values_m:
+            keys = [
+                (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
+                for cid in lane_ids
+            ]
+            keys = [k for k in keys if k not in cache]
+            if keys:
+                if r not in bases:
+                    bases[r] = ReadingContext(bank, r)
+                at_y = bases[r].at_side_wall_y(float(y))
+                todo.setdefault(at_y._speeds.tobytes(), []).append((at_y, keys))
+    for group in todo.values():
+        need = {k[0] for _, keys in group for k in keys}
+        res = evaluate_lanes([c for c, _ in group], [it for it in lane_items if it[0] in need])
+        for j, (_, keys) in enumerate(group):
+            for key in keys:
+                lane_fmt, lane_ok, lane_err, _ = res[key[0]]
+                cache[key] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
     for r in combos:
         levels = r.as_dict()
-        ctx = None  # one context per combination; set_side_wall_y resets its caches
+        suffix = {it[0]: tuple(levels[f] for f in deps[it[0]] if f != "y_side_m") for it in items}
+        other_levels = [(cols[f], levels[f]) for f in others]
         for y in y_values_m:
-            at_y = False
+            ctx: ReadingContext | None = None  # one context per combination and y
             for cid, fn, ref, op, tol in items:
-                key = (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
+                key = (cid, float(y)) + suffix[cid]
                 if key not in cache:
                     if ctx is None:
-                        ctx = ReadingContext(bank, r)
-                    if not at_y:
-                        ctx.set_side_wall_y(float(y))
-                        at_y = True
+                        base = bases.get(r) or bases.setdefault(r, ReadingContext(bank, r))
+                        ctx = base.at_side_wall_y(float(y))
                     value = fn(ctx)
                     ok, err = judge(value, ref, op, tol)
                     cache[key] = (_fmt(value), ok, err)
                 v, ok, err = cache[key]
-                for f in others:
-                    cols[f].append(levels[f])
+                for col, level in other_levels:
+                    col.append(level)
                 cols["y_m"].append(float(y))
                 cols["id"].append(cid)
                 cols["value"].append(v)
@@ -242,11 +268,17 @@ def classify(
         if "impossible_by" in claims.columns
         else {}
     )
-    ident = scan_frame[scan_frame["reading"].isin(list(identified))]
+    # each claim's rows, found once (not by comparing the id column per claim)
+    at = scan_frame.groupby("id", sort=False).indices
+    jat = joint.groupby("id", sort=False).indices if joint is not None else {}
+    in_set = scan_frame["reading"].isin(list(identified)).to_numpy()
+    scan_pass = scan_frame["pass"].to_numpy(bool)
+    empty = np.zeros(0, dtype=np.intp)
     rows = []
     for cid, lv in levels.iterrows():
-        ok_lv = scan_frame.loc[scan_frame["id"] == cid, "pass"].to_numpy(bool)
-        jpart = joint[joint["id"] == cid] if joint is not None else pd.DataFrame()
+        mine = at.get(cid, empty)
+        ok_lv = scan_pass[mine]
+        jpart = joint.iloc[jat.get(cid, empty)] if joint is not None else pd.DataFrame()
         has_y = len(jpart) > 0
         ok_all = np.concatenate([ok_lv, jpart["pass"].to_numpy(bool)]) if has_y else ok_lv
         n, N = int(ok_all.sum()), ok_all.size
@@ -263,7 +295,7 @@ def classify(
             y_region = describe_intervals(y_intervals(ys, ok_y), ys[0], ys[-1])
             if cls == "reading-dependent":
                 passing = jpart[jpart["pass"].to_numpy(bool)]
-                lv_pass = scan_frame[(scan_frame["id"] == cid) & scan_frame["pass"]]
+                lv_pass = scan_frame.iloc[mine[ok_lv]]
                 need = []
                 for f, names in FACTORS.items():
                     # a factor the y grid did not cover at every level says nothing
@@ -280,7 +312,7 @@ def classify(
             if has_y
             else ""
         )
-        ip = ident.loc[ident["id"] == cid, "pass"].to_numpy(bool)
+        ip = ok_lv[in_set[mine]]
         icls = (
             "empty set"
             if ip.size == 0

@@ -6,12 +6,15 @@ reading on one shared :class:`railride.replication.bank.Bank`. :func:`scores` co
 claims each reading passes and :func:`choose_default` picks the default reading inside the
 identified set (both from :mod:`railride.replication.selection`), :func:`verdict_classes`
 classes each claim over all readings, :func:`y_scan` scans the side-wall y continuously.
+The claims that read only sweeps are evaluated for all readings at once
+(:mod:`railride.replication.lanes`).
 """
 
 from __future__ import annotations
 
+import copy
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -33,6 +36,7 @@ from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
 from .claims import judge, load_claims, paper_values
 from .context import V_PSD, ClaimContext
+from .lanes import LaneContext, _fmt, evaluate_lanes, lane_claims  # noqa: F401
 from .measures import METHODS
 from .readings import (
     DEFAULT_READING,
@@ -69,6 +73,27 @@ _DEPENDS = {
     "spectrum": ("amplitude", "cross_level"),
     "speeds": ("speed_step_m_s",),
 }
+
+
+class _Lazy(Mapping):
+    """Name -> array, each computed by ``make(position)`` when first read, then kept."""
+
+    def __init__(self, names, make):
+        self._names = list(names)
+        self._index = {n: j for j, n in enumerate(self._names)}
+        self._make = make
+        self._got: dict[str, np.ndarray] = {}
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in self._got:
+            self._got[name] = self._make(self._index[name])
+        return self._got[name]
+
+    def __iter__(self):
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
 
 
 class ReadingContext(ClaimContext):
@@ -108,7 +133,7 @@ class ReadingContext(ClaimContext):
         self._shape, self._av, self._ac = _amplitudes(reading)
         name, variant, band, transform = reading.value("ride_index")
         self._weight = bank.weight_specs.index((name, variant, band))
-        self._transform = np.sqrt if transform == "sqrt" else (lambda x: x)
+        self._sqrt = transform == "sqrt"
         self._cache: dict = {}
         self._y_override: float | None = None
         self.touched: set[str] = set()
@@ -175,36 +200,88 @@ class ReadingContext(ClaimContext):
         self.touched.add("sweep")
         key = ("sweep", body)
         if key not in self._cache:  # every coherence model at once
-            src = "rigid" if body == "rigid_no_roll" else body
-            names, xi, y = self._point_arrays(body)
-            # the y-free part, shared by every reading and side-wall y with the same model,
-            # speeds, points' x, weighting and spectrum scaling
-            qkey = (
-                "q",
-                id(self._vehicle),
-                src,
-                self._weight,
-                self._iv.tobytes(),
-                tuple(xi),
-                self._shape,
-                self._av,
-                self._ac,
-            )
-            q = self.bank._cache.get(qkey)
-            if q is None:
-                comps = self.bank.sweeps(self._vehicle, src)
-                c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
-                mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
-                q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
-                self.bank._cache[qkey] = q
-            ms = self._transform(
-                q[:, :, 0] + 2.0 * y[:, None] * q[:, :, 1] + (y * y)[:, None] * q[:, :, 2]
-            )
+            names, ms = self.sweep_array(body)
             self._cache[key] = {
                 m: {n: ms[:, j, i] for j, n in enumerate(names)}
                 for i, m in enumerate(trk.COHERENCE_MODELS)
             }
         return self._cache[key][coherence]
+
+    def sweep_array(self, body: str) -> tuple[list[str], np.ndarray]:
+        """The ride index of a body at every point and coherence model, not cached here.
+
+        Parameters
+        ----------
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+
+        Returns
+        -------
+        (list of str, ndarray (speed, point, coherence model))
+            The point names and the index (the definition's unit), coherence models in the
+            order of :data:`railride.track.COHERENCE_MODELS`.
+        """
+        names, q, y, sqrt = self.sweep_parts(body)
+        ms = q[:, :, 0] + 2.0 * y[:, None] * q[:, :, 1] + (y * y)[:, None] * q[:, :, 2]
+        return names, (np.sqrt(ms) if sqrt else ms)
+
+    def sweep_parts(self, body: str) -> tuple[list[str], np.ndarray, np.ndarray, bool]:
+        """The parts of :meth:`sweep_array`: the index's square is quadratic in the points' y.
+
+        Parameters
+        ----------
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+
+        Returns
+        -------
+        (list of str, ndarray (speed, point, 3, coherence model), ndarray (point,), bool)
+            The point names; the coefficients of 1, 2y and y^2 ((m/s^2)^2, or the
+            definition's squared unit), shared by the readings and side-wall y with the same
+            model, speeds, points' x, weighting and spectrum scaling (one object); the points'
+            y, m; whether the index is the square root of the quadratic.
+        """
+        src = "rigid" if body == "rigid_no_roll" else body
+        names, xi, y = self._point_arrays(body)
+        # the y-free part, shared by every reading and side-wall y with the same model,
+        # speeds, points' x, weighting and spectrum scaling
+        qkey = (
+            "q",
+            id(self._vehicle),
+            src,
+            self._weight,
+            self._iv.tobytes(),
+            tuple(xi),
+            self._shape,
+            self._av,
+            self._ac,
+        )
+        q = self.bank._cache.get(qkey)
+        if q is None:
+            comps = self.bank.sweeps(self._vehicle, src)
+            c = comps[..., self._weight][self._iv][:, :, xi]  # (nv, ch, point, 3, sc)
+            mix = np.stack([self._mix(m) for m in trk.COHERENCE_MODELS])  # (m, ch, sc)
+            q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
+            self.bank._cache[qkey] = q
+        return names, q, y, self._sqrt
+
+    def at_side_wall_y(self, y_m: float) -> ReadingContext:
+        """A copy of this context with the side-wall points at ``|y| = y_m`` (its own caches).
+
+        Parameters
+        ----------
+        y_m : float
+            Lateral position of the side-wall points, m (the sign of each point kept).
+
+        Returns
+        -------
+        ReadingContext
+        """
+        other = copy.copy(self)
+        other._cache = {}
+        other.touched = set()
+        other.set_side_wall_y(y_m)
+        return other
 
     def psd(
         self,
@@ -235,25 +312,39 @@ class ReadingContext(ClaimContext):
             cache[key] = (f, self._spectra(body, coherence, v_m_s, quantity, None))
         return cache[key]
 
-    def _spectra(self, body, coherence, v_m_s, quantity, f_hz) -> dict[str, np.ndarray]:
+    def _spectra(self, body, coherence, v_m_s, quantity, f_hz) -> Mapping[str, np.ndarray]:
         ch = self.bank.channels(self._vehicle, body, v_m_s, f_hz)
         f = self.bank.psd_grid(self._vehicle).f_hz if f_hz is None else np.asarray(f_hz, float)
         k = self._mix(coherence)
         s = self.bank.unit_psds(f, v_m_s) @ k.T  # (Nf, channel)
+        s0, s1 = s[:, 0], s[:, 1]
+        # each point's PSD when a claim first reads it (most read one or two of six)
         if quantity == "vertical":
             names, xi, y = self._point_arrays(body)
-            p = ch["vertical"][:, :, xi]  # (ch, Nf, point, 3)
-            quad = p[..., 0] + 2.0 * y * p[..., 1] + y * y * p[..., 2]  # (ch, Nf, point)
+            p = ch["vertical"]  # (ch, Nf, x, 3)
+
+            def one(j):
+                pj, yj = p[:, :, xi[j]], y[j]
+                quad = pj[..., 0] + 2.0 * yj * pj[..., 1] + yj * yj * pj[..., 2]  # (ch, Nf)
+                return quad[0] * s0 + quad[1] * s1
+
         elif quantity == "roll":
             names, xi, _ = self._point_arrays(body)
-            quad = ch["roll"][:, :, xi]
+
+            def one(j):
+                quad = ch["roll"][:, :, xi[j]]
+                return quad[0] * s0 + quad[1] * s1
+
         elif quantity == "modal":
             names = ch["modal_names"]
-            quad = ch["modal"]
+
+            def one(j):
+                quad = ch["modal"][:, :, j]
+                return quad[0] * s0 + quad[1] * s1
+
         else:
             raise ValueError(f"quantity = {quantity!r}: expected 'vertical', 'roll' or 'modal'")
-        out = quad[0] * s[:, 0, None] + quad[1] * s[:, 1, None]
-        return {n: out[:, j] for j, n in enumerate(names)}
+        return _Lazy(names, one)
 
     def psd_weights(self) -> np.ndarray:
         self.touched.add("psd")
@@ -288,12 +379,6 @@ def _check_bank_reading(bank: object, reading: object) -> None:
 Y_SCAN_S_PER_VALUE = 4.0
 #: Memory of a scan table read by :func:`read_scan`, bytes per row and column (text cells).
 SCAN_BYTES_PER_CELL = 80.0
-
-
-def _fmt(value) -> str:
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return ";".join(f"{x:.6g}" for x in value)
-    return f"{float(value):.6g}"
 
 
 def _claim_list(claims: pd.DataFrame) -> list[tuple]:
@@ -394,17 +479,44 @@ def scan(
     memo = _Memo() if memo is None else memo
     items = _claim_list(claims)
     role = dict(zip(claims["id"], claims["role"]))
+    order = [it[0] for it in items]
+    contexts = [ReadingContext(bank, r) for r in readings]
+    # the claims that read only sweeps: every reading at once, per speed grid
+    lane_items = lane_claims(items)
+    lanes: dict[str, dict[int, tuple[str, bool, float]]] = {}
+    by_speeds: dict[bytes, list[int]] = {}
+    for k, c in enumerate(contexts):
+        by_speeds.setdefault(c._speeds.tobytes(), []).append(k)
+    for ks in by_speeds.values():
+        for cid, res in evaluate_lanes([contexts[k] for k in ks], lane_items).items():
+            lane_fmt, lane_ok, lane_err, touched = res
+            deps = tuple(f for f in FACTORS if any(f in _DEPENDS[t] for t in touched))
+            if memo.deps.setdefault(cid, deps) != deps:
+                raise RuntimeError(f"claim {cid}: depends on {deps}, before on {memo.deps[cid]}")
+            got = lanes.setdefault(cid, {})
+            for j, k in enumerate(ks):
+                got[k] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
+            memo.evaluations += len(ks)
+    rest = [it for it in items if it[0] not in lanes]
     cols: dict[str, list] = {
         k: [] for k in [*FACTORS, "reading", "id", "role", "value", "pass", "error"]
     }
-    for k, r in enumerate(readings):
-        for row in evaluate_reading(bank, r, items, memo):
+    for k, (r, ctx) in enumerate(zip(readings, contexts)):
+        rows = {row["id"]: row for row in evaluate_reading(bank, r, rest, memo, ctx)}
+        for cid in order:
+            if cid in lanes:
+                value, ok, err = lanes[cid][k]
+            else:
+                row = rows[cid]
+                value, ok, err = row["value"], row["pass"], row["error"]
             for f, lv in zip(FACTORS, r):
                 cols[f].append(lv)
             cols["reading"].append(k)
-            cols["role"].append(role[row["id"]])
-            for c in ("id", "value", "pass", "error"):
-                cols[c].append(row[c])
+            cols["id"].append(cid)
+            cols["role"].append(role[cid])
+            cols["value"].append(value)
+            cols["pass"].append(ok)
+            cols["error"].append(err)
         if progress is not None:
             progress(k + 1, len(readings))
     return pd.DataFrame(cols)
@@ -557,13 +669,21 @@ def y_scan(
         ):
             once[row["id"]] = row
     moving = [it for it in items if it[0] not in free]
+    base = ReadingContext(bank, reading)
+    ctxs = [base.at_side_wall_y(float(y)) for y in ys]
+    lanes = evaluate_lanes(ctxs, lane_claims(moving))  # sweep claims: every y at once
     recs = []
-    for y in ys:
-        ctx = ReadingContext(bank, reading)
-        ctx.set_side_wall_y(float(y))
-        rows = {r["id"]: r for r in evaluate_reading(bank, reading, moving, None, ctx)}
+    rest = [it for it in moving if it[0] not in lanes]
+    for k, (y, ctx) in enumerate(zip(ys, ctxs)):
+        rows = {r["id"]: r for r in evaluate_reading(bank, reading, rest, None, ctx)}
         for cid, *_ in items:
-            row = once[cid] if cid in free else rows[cid]
+            if cid in free:
+                row = once[cid]
+            elif cid in lanes:
+                fmt, ok, err, _ = lanes[cid]
+                row = {"id": cid, "value": fmt[k], "pass": bool(ok[k]), "error": float(err[k])}
+            else:
+                row = rows[cid]
             recs.append({"y_m": float(y), "role": role[cid], **row})
         if progress is not None:
             progress(len(recs) // max(len(items), 1), ys.size)
