@@ -88,6 +88,11 @@ class LaneContext:
         -------
         dict of str to ndarray (lane, speed)
             Point name -> ride index (the definition's unit).
+
+        Raises
+        ------
+        ValueError
+            If the lanes' contexts do not all name the same floor points.
         """
         self.touched.add("sweep")
         key = ("sweep", body)

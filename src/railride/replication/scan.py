@@ -467,6 +467,13 @@ def scan(
     DataFrame
         Tidy: one column per factor, then ``reading`` (its position in ``readings``), ``id``,
         ``role``, ``value``, ``pass`` and ``error`` (:func:`railride.replication.claims.judge`).
+
+    Raises
+    ------
+    RuntimeError
+        If a claim reads other factors of the reading in one evaluation than in another (the
+        memo that reuses its value across readings would then be wrong: an internal check,
+        not a user error).
     """
     bank = Bank.from_files() if bank is None else bank
     claims = load_claims() if claims is None else claims
