@@ -56,9 +56,13 @@ if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1
 if (p.span !== undefined) { set(span, {location: p.span}); }
 if (p.state !== undefined) {
   set(state, {data: {json: [p.state]}});
-  // the committed state in the page's address: a link that reopens the same design
+  // the committed state in the page's address: a link that reopens the same design. Written
+  // once the changes pause (history.replaceState costs the page ~8 ms, a same-document
+  // navigation, before its repaint)
   const s = JSON.parse(p.state);
   if (s.error === null) {
+    clearTimeout(window.__railride_url);
+    window.__railride_url = setTimeout(() => {
     const q = new URLSearchParams();
     for (const [k, v] of Object.entries(s.overrides)) { q.set(k, String(v)); }
     if (s.point_name == 'custom') { q.set('x_m', s.point[1]); q.set('y_m', s.point[2]); }
@@ -71,6 +75,7 @@ if (p.state !== undefined) {
     if (s.v_range[1] != s.v_limits[1]) { q.set('v_max_kmh', s.v_range[1]); }
     q.set('v_kmh', s.v_kmh);
     history.replaceState(null, '', '?' + q.toString());
+    }, 250);
   }
 }
 """
