@@ -166,6 +166,66 @@ class SpeedKernel:
             )
         check_delay_resolution(grid, float(x.max() - x.min()), float(speeds.min()), delay_rtol)
         f = np.asarray(grid.f_hz, dtype=float)
+        return cls._stored(f, spectrum, speeds, x, cache_mib, max_block_mib, _panel_factors(grid))
+
+    @classmethod
+    def on_nodes(
+        cls,
+        f_hz: ArrayLike,
+        spectrum: trk.TrackSpectrum,
+        speeds_m_s: ArrayLike,
+        wheel_x_m: ArrayLike,
+        *,
+        cache_mib: float = 0.0,
+        max_block_mib: float = 8.0,
+    ) -> SpeedKernel:
+        """The kernel's columns at some nodes of a grid only (the rest taken from elsewhere).
+
+        A kernel column depends on its node's frequency, the speeds, the spectrum and the
+        wheelset distances only: a grid's kernel may be assembled from columns of kernels
+        built for other grids with the same nodes (:mod:`railride.explore.kernels`). The
+        grid's resolution of the wheelset delays is the caller's to check
+        (:func:`check_delay_resolution`), as :meth:`build` does.
+
+        Parameters
+        ----------
+        f_hz : array_like (Nf,)
+            Nodes, Hz (> 0, finite).
+        spectrum, speeds_m_s, wheel_x_m, cache_mib, max_block_mib
+            As for :meth:`build` (m^2/(cycle/m), m/s, m, MiB, MiB).
+
+        Returns
+        -------
+        SpeedKernel
+
+        Raises
+        ------
+        TypeError, ValueError
+            As :meth:`build`, and for nodes that are not finite and positive.
+        """
+        if not isinstance(spectrum, trk.TrackSpectrum):
+            raise TypeError(f"spectrum = {spectrum!r}: expected a railride.track.TrackSpectrum")
+        f = np.asarray(f_hz, dtype=float)
+        if f.ndim != 1 or f.size < 1 or not np.all(np.isfinite(f) & (f > 0)):
+            raise ValueError(
+                f"f_hz = {f_hz!r}: expected a 1-D array of finite frequencies > 0 (Hz)"
+            )
+        speeds = check_speeds(speeds_m_s)
+        max_block_mib = check_number(
+            "max_block_mib", max_block_mib, 0.0, unit="MiB", open_lo=True, kind_error=ValueError
+        )
+        if not (isinstance(cache_mib, (int, float, np.integer, np.floating)) and cache_mib >= 0):
+            raise ValueError(f"cache_mib = {cache_mib!r}: expected a number >= 0 (MiB)")
+        x = np.asarray(wheel_x_m, dtype=float)
+        if x.ndim != 1 or x.size < 1 or not np.all(np.isfinite(x)):
+            raise ValueError(
+                f"wheel_x_m = {wheel_x_m!r}: expected a 1-D array of finite positions (m)"
+            )
+        return cls._stored(f, spectrum, speeds, x, cache_mib, max_block_mib, None)
+
+    @classmethod
+    def _stored(cls, f, spectrum, speeds, x, cache_mib, max_block_mib, panels) -> SpeedKernel:
+        """The kernel of checked nodes ``f`` (Hz), speeds (m/s) and wheelsets ``x`` (m)."""
         # the spectrum's range, checked once on the extremes instead of on every block
         spectrum.vertical(np.array([f.min() / speeds.max(), f.max() / speeds.min()]))
         dist = wheelset_distances(x)
@@ -176,7 +236,7 @@ class SpeedKernel:
         per_speed = (2 * (1 + 2 * nd) + 2 * nd + 10) * nf * 8
         chunk = max(1, min(SPEEDS_PER_BLOCK, int(max_block_mib * 2**20 // per_speed)))
         store = 2 * (1 + 2 * nd) * nf * 8 * speeds.size <= cache_mib * 2**20
-        kernel = cls(f, speeds, dist, spectrum, (), plan, _panel_factors(grid))
+        kernel = cls(f, speeds, dist, spectrum, (), plan, panels)
         blocks = []
         for start in range(0, speeds.size, chunk):
             stop = min(start + chunk, speeds.size)

@@ -36,6 +36,7 @@ from .. import comfort
 from .. import track as trk
 from ..frf import PoleResidue, modes
 from ..grid import FrequencyGrid
+from ..kernel import contraction_rhs
 from ..model import Model, build_model
 from ..parameters import (
     PARAMETER_SPEC,
@@ -47,9 +48,7 @@ from ..parameters import (
     with_overrides,
 )
 from ..response import (
-    SpeedKernel,
     WheelTransfer,
-    band_integral_components,
     mix_components,
     output_psd,
     wheel_transfer,
@@ -57,6 +56,8 @@ from ..response import (
 )
 from ..ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_index_weight
 from ..units import KMH_PER_M_S
+from .kernels import GridKernel
+from .kernels import contract as contract_kernels
 
 __all__ = [
     "BODIES",
@@ -175,7 +176,7 @@ class _Slot:
     """A grid and the speed kernel on it, for one spectrum and one wheelset geometry."""
 
     grid: FrequencyGrid
-    kernel: SpeedKernel
+    kernel: GridKernel
     spectrum: str
     distances: tuple[float, ...]
     weight: np.ndarray = field(repr=False)
@@ -415,11 +416,15 @@ class Explorer:
     def _build_slot(self, model: Model, spectrum: str, dist: tuple) -> _Slot:
         t0 = time.perf_counter()
         grid = ride_grid(model, v_min_m_s=float(self.speeds_m_s.min()))
-        kernel = SpeedKernel.build(
+        # the stored columns of the nodes this grid shares with the slots' grids (most recently
+        # used first): only its new nodes' columns are computed (explore.kernels)
+        donors = [k for s in reversed(self._slots) for k in s.kernel.kernels]
+        kernel = GridKernel.build(
             grid,
             _spectrum(spectrum),
             self.speeds_m_s,
             model.vehicle.wheelset_x,
+            tuple(donors),
             cache_mib=self.cache_mib,
         )
         slot = _Slot(
@@ -499,8 +504,8 @@ class Explorer:
         row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
         dist = tuple(wheelset_distances(vehicle.wheelset_x).tolist())
         slots, rebuilt = self._slots_for(models, spectrum, dist)
-        bodies = {}
-        for slot in dict.fromkeys(slots.values()):  # one contraction per distinct slot
+        jobs, shares = [], []
+        for slot in dict.fromkeys(slots.values()):  # one right-hand side per distinct slot
             names = [b for b in BODIES if slots[b] is slot]
             wts = [wheel_transfer(models[b], slot.grid.f_hz, {b: row[b]}) for b in names]
             both = WheelTransfer(
@@ -511,14 +516,14 @@ class Explorer:
                 wts[0].wheel_x_m,
                 wts[0].quantity,
             )
-            comp = band_integral_components(
-                both,
-                slot.grid,
-                slot.kernel.spectrum,
-                self.speeds_m_s,
-                slot.index_weight(definition),
-                kernel=slot.kernel,
-            )[0]
+            weight = slot.index_weight(definition)
+            rhs = contraction_rhs(both, slot.grid, slot.kernel.distances_m, weight[None, :])
+            jobs.append((slot.kernel, rhs))
+            shares.append((slot, names, wts))
+        bodies = {}
+        # one pass over each stored kernel for every slot it serves (explore.kernels)
+        for t, (slot, names, wts) in zip(contract_kernels(jobs), shares):
+            comp = t.reshape(t.shape[0], 2, 2, len(names))  # (speed, spectrum, part, output)
             for j, (body, wt) in enumerate(zip(names, wts)):
                 ms = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
                 bodies[body] = _BodyState(

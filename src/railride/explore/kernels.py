@@ -1,0 +1,177 @@
+"""Speed kernels shared between the explorer's grids: a new grid reuses the stored columns of
+the nodes it has in common with the grids built before it.
+
+A column of a speed kernel (:class:`railride.kernel.SpeedKernel`: one frequency node, every
+speed) depends on the node's frequency, the speeds, the track spectrum and the wheelset
+distances only; the grid's quadrature weights and the design are in the right-hand side
+(:func:`railride.kernel.contraction_rhs`). The grids of neighbouring designs have ~78 % of
+their nodes in common, bit for bit (the panels away from the poles that moved). A new grid's
+kernel (:class:`GridKernel`) is therefore made of those columns of the stored kernels plus a
+kernel of its new nodes only: ~16 ms instead of 50-120 ms for all 2,264 nodes and 341 speeds,
+most of which was writing 106 MiB of fresh memory (benchmarks/README.md, explorer section).
+
+A contraction (:func:`contract`) runs once over each stored kernel, with the right-hand sides
+of every grid it serves scattered onto its nodes: the flexible body's new grid and the rigid
+body's old one then cost one pass over the kernel they share, and one over the new columns.
+The result equals the contraction of the grid's own kernel to round-off (the same products,
+summed in another order).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import track as trk
+from ..delays import DELAY_RTOL, check_delay_resolution, wheelset_distances
+from ..grid import FrequencyGrid
+from ..kernel import SpeedKernel
+
+__all__ = ["MIN_DONOR_USE", "GridKernel", "contract"]
+
+#: A stored kernel lends its columns to a new grid only if the grid uses at least this share
+#: of them: each contraction passes over the whole kernel.
+MIN_DONOR_USE = 0.5
+
+
+@dataclass(frozen=True, eq=False)
+class GridKernel:
+    """A grid's speed kernel as columns of stored kernels.
+
+    Attributes
+    ----------
+    f_hz : ndarray (Nf,)
+        The grid's nodes, Hz.
+    parts : tuple of (SpeedKernel, ndarray, ndarray)
+        ``(kernel, idx, pos)``: the grid's nodes ``pos`` are the kernel's nodes ``idx``; every
+        node of the grid is in exactly one part.
+    spectrum : TrackSpectrum
+        The track spectrum of every part (m^2/(cycle/m)).
+    distances_m : ndarray (D,)
+        The wheelset distances of every part, m.
+    """
+
+    f_hz: np.ndarray
+    parts: tuple
+    spectrum: trk.TrackSpectrum
+    distances_m: np.ndarray
+
+    @property
+    def kernels(self) -> tuple:
+        """The stored kernels this grid's columns come from."""
+        return tuple(p[0] for p in self.parts)
+
+    @classmethod
+    def build(
+        cls,
+        grid: FrequencyGrid,
+        spectrum: trk.TrackSpectrum,
+        speeds_m_s: ArrayLike,
+        wheel_x_m: ArrayLike,
+        donors: tuple = (),
+        *,
+        cache_mib: float = 0.0,
+    ) -> GridKernel:
+        """The kernel of ``grid``, from the stored columns of ``donors`` where they have its
+        nodes, and a new kernel of the other nodes.
+
+        Parameters
+        ----------
+        grid : FrequencyGrid
+            Frequencies and quadrature weights, Hz.
+        spectrum : TrackSpectrum
+            Vertical and cross-level irregularity PSDs, m^2/(cycle/m).
+        speeds_m_s : array_like (Nv,)
+            Speeds, m/s.
+        wheel_x_m : array_like (Nw,)
+            Wheelset positions, m.
+        donors : tuple of SpeedKernel
+            Kernels to take columns from, preferred in this order; used only when stored, of
+            the same spectrum object, speeds and wheelset distances, and when the grid uses at
+            least :data:`MIN_DONOR_USE` of their nodes.
+        cache_mib : float
+            As for :meth:`SpeedKernel.build` (MiB): a kernel that does not fit is not stored,
+            and then lends no columns.
+
+        Returns
+        -------
+        GridKernel
+        """
+        x = np.asarray(wheel_x_m, dtype=float)
+        speeds = np.asarray(speeds_m_s, dtype=float)
+        f = np.asarray(grid.f_hz, dtype=float)
+        dist = wheelset_distances(x)
+        free = np.ones(f.size, dtype=bool)
+        parts: list = []
+        for k in dict.fromkeys(donors):
+            if not _lends_to(k, spectrum, speeds, dist):
+                continue
+            j = np.minimum(np.searchsorted(k.f_hz, f), k.f_hz.size - 1)
+            hit = free & (k.f_hz[j] == f)
+            if np.count_nonzero(hit) < MIN_DONOR_USE * k.f_hz.size:
+                continue
+            parts.append((k, j[hit], np.flatnonzero(hit)))
+            free &= ~hit
+        if not parts:
+            k = SpeedKernel.build(grid, spectrum, speeds, x, cache_mib=cache_mib)
+            whole = np.arange(f.size)
+            return cls(f, ((k, whole, whole),), spectrum, k.distances_m)
+        check_delay_resolution(grid, float(x.max() - x.min()), float(speeds.min()), DELAY_RTOL)
+        if np.any(free):
+            k = SpeedKernel.on_nodes(f[free], spectrum, speeds, x, cache_mib=cache_mib)
+            parts.append((k, np.arange(k.f_hz.size), np.flatnonzero(free)))
+        return cls(f, tuple(parts), spectrum, parts[0][0].distances_m)
+
+
+def _lends_to(k: SpeedKernel, spectrum, speeds: np.ndarray, dist: np.ndarray) -> bool:
+    return (
+        all(b[2] is not None for b in k.blocks)
+        and k.spectrum is spectrum
+        and k.speeds_m_s.shape == speeds.shape
+        and np.array_equal(k.speeds_m_s, speeds)
+        and np.array_equal(k.distances_m, dist)
+    )
+
+
+def contract(jobs: list) -> list:
+    """Contractions of several grids' right-hand sides, one pass over each stored kernel.
+
+    Parameters
+    ----------
+    jobs : list of (GridKernel, ndarray)
+        A grid's kernel and a right-hand side on its nodes, ``((1 + 2D) Nf, n_cols)``
+        (:func:`railride.kernel.contraction_rhs`).
+
+    Returns
+    -------
+    list of ndarray (Nv, 2, n_cols)
+        Per job, as :meth:`SpeedKernel.contract` of the grid's own kernel (to round-off).
+    """
+    uses: dict = {}
+    for n, (gk, _) in enumerate(jobs):
+        for k, idx, pos in gk.parts:
+            uses.setdefault(id(k), (k, []))[1].append((n, idx, pos))
+    out: list = [None] * len(jobs)
+    for k, used in uses.values():
+        m = 1 + 2 * k.distances_m.size
+        widths = [jobs[n][1].shape[1] for n, _, _ in used]
+        if len(used) == 1 and used[0][1].size == k.f_hz.size == jobs[used[0][0]][0].f_hz.size:
+            n = used[0][0]
+            t = k.contract(jobs[n][1])  # a grid of this kernel's own nodes
+            out[n] = t if out[n] is None else out[n] + t
+            continue
+        rhs = np.zeros((m, k.f_hz.size, sum(widths)))
+        c0 = 0
+        for (n, idx, pos), w in zip(used, widths):
+            gk, r = jobs[n]
+            rhs[:, idx, c0 : c0 + w] = r.reshape(m, gk.f_hz.size, w)[:, pos]
+            c0 += w
+        t = k.contract(rhs.reshape(m * k.f_hz.size, -1))
+        c0 = 0
+        for (n, _, _), w in zip(used, widths):
+            part = t[:, :, c0 : c0 + w]
+            out[n] = part if out[n] is None else out[n] + part
+            c0 += w
+    return out
