@@ -373,6 +373,46 @@ def test_the_address_reopens_the_same_design(page, vehicle, points):
         other.close()
 
 
+def test_views_out_of_sight_get_the_change_when_they_come_into_sight(page):
+    """The PSD plot and the modes table below a 1000 px window's fold are updated when
+    scrolled into view (the page's repaint is then ~30 ms shorter); oracle: a page of the same
+    server tall enough to show them, given the same design (the same cached grid: equal)."""
+    base = page.url.split("?")[0]
+    tall = page.context.browser.new_page(viewport={"width": 1180, "height": 2200})
+    try:
+        tall.goto(base)
+        tall.wait_for_function(JS_READY)
+        page.evaluate("window.scrollTo(0, 0)")
+        page.wait_for_timeout(100)  # the visibility of the views observed
+        psd0 = column(page, "psd_current_flexible", "psd")
+        modes0 = column(page, "modes", "f_undamped_hz")
+        for pg in (page, tall):
+            rev = state(pg)["revision"]
+            js(pg, "model('slider_ks').setv({value: 1.21e6, value_throttled: 1.21e6});")
+            wait_state(pg, f"s.revision > {rev} && s.overrides.ks == 1.21e6")
+        expected = {
+            (name, col): column(tall, name, col)
+            for name, col in (("psd_current_flexible", "psd"), ("modes", "f_undamped_hz"))
+        }
+        assert not np.array_equal(expected["modes", "f_undamped_hz"], modes0)
+        np.testing.assert_array_equal(column(page, "psd_current_flexible", "psd"), psd0)
+        np.testing.assert_array_equal(column(page, "modes", "f_undamped_hz"), modes0)
+        js(page, "view('psd_plot').el.scrollIntoView();")
+        new = expected["psd_current_flexible", "psd"]
+        k = int(np.argmax(np.abs(new - psd0)))
+        page.wait_for_function(
+            "(a) => { "
+            + JS_MODEL
+            + "return model('psd_current_flexible').data.psd[a[0]] == a[1]; }",
+            arg=[k, float(new[k])],
+        )
+        for (name, col), values in expected.items():
+            np.testing.assert_array_equal(column(page, name, col), values)
+    finally:
+        page.evaluate("window.scrollTo(0, 0)")
+        tall.close()
+
+
 def test_a_pinned_design_is_compared_with_the_current_one(page, vehicle, points):
     base = page.url.split("?")[0]
     other = page.context.browser.new_page(viewport={"width": 1180, "height": 1000})

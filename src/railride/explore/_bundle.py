@@ -18,11 +18,11 @@ const meta = JSON.parse(d.meta[0]);
 const buf = d.values[0];
 const take = (c) => (c.s !== undefined) ? c.s
     : new Float64Array(buf.buffer, buf.byteOffset + 8 * c.o, c.n);
-for (const [name, cols] of Object.entries(meta.sources)) {
+const write = (name, cols) => {
   const src = sources[name];
   const old = src.data;
   const data = Object.assign({}, old);
-  for (const [col, c] of Object.entries(cols)) { data[col] = take(c); }
+  Object.assign(data, cols);
   const table = tables[name];
   const view = (table === undefined) ? null : Bokeh.index.find_one(table);
   // a table's cells that changed (bokeh 3.9's table view does not redraw on new values of
@@ -42,42 +42,89 @@ for (const [name, cols] of Object.entries(meta.sources)) {
     if (cells === null) { table.view.change.emit(); }
     else { for (const [i, j] of cells) { view.grid.updateCell(view.data.index.indexOf(i), j); } }
   }
-}
-const p = meta.props;
-const set = (obj, attrs) => obj.setv(attrs, {sync: false});
-if (p.ride_title !== undefined) { set(ride.title, {text: p.ride_title}); }
-if (p.psd_title !== undefined) { set(psd.title, {text: p.psd_title}); }
-if (p.ride_ylabel !== undefined) { set(ride_yaxis, {axis_label: p.ride_ylabel}); }
-if (p.ride_y !== undefined) { set(ride.y_range, {start: p.ride_y[0], end: p.ride_y[1]}); }
-if (p.ride_x !== undefined) { set(ride.x_range, {start: p.ride_x[0], end: p.ride_x[1]}); }
-if (p.map_range !== undefined) { set(mapper, {low: p.map_range[0], high: p.map_range[1]}); }
-if (p.map_title !== undefined) { set(floor.title, {text: p.map_title}); }
-if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1]}); }
-if (p.span !== undefined) { set(span, {location: p.span}); }
-if (p.state !== undefined) {
-  set(state, {data: {json: [p.state]}});
-  // the committed state in the page's address: a link that reopens the same design. Written
-  // once the changes pause (history.replaceState costs the page ~8 ms, a same-document
-  // navigation, before its repaint)
-  const s = JSON.parse(p.state);
-  if (s.error === null) {
-    clearTimeout(window.__railride_url);
-    window.__railride_url = setTimeout(() => {
-    const q = new URLSearchParams();
-    for (const [k, v] of Object.entries(s.overrides)) { q.set(k, String(v)); }
-    if (s.point_name == 'custom') { q.set('x_m', s.point[1]); q.set('y_m', s.point[2]); }
-    else { q.set('point', s.point[0]); }
-    q.set('spectrum', s.spectrum);
-    q.set('coherence', s.coherence);
-    if (s.ride_view != 'index') { q.set('ride_view', s.ride_view); }
-    if (s.definition != s.paper_definition) { q.set('definition', s.definition); }
-    if (s.v_range[0] != s.v_limits[0]) { q.set('v_min_kmh', s.v_range[0]); }
-    if (s.v_range[1] != s.v_limits[1]) { q.set('v_max_kmh', s.v_range[1]); }
-    q.set('v_kmh', s.v_kmh);
-    history.replaceState(null, '', '?' + q.toString());
-    }, 250);
+};
+const show = (p) => {
+  const set = (obj, attrs) => obj.setv(attrs, {sync: false});
+  if (p.ride_title !== undefined) { set(ride.title, {text: p.ride_title}); }
+  if (p.psd_title !== undefined) { set(psd.title, {text: p.psd_title}); }
+  if (p.ride_ylabel !== undefined) { set(ride_yaxis, {axis_label: p.ride_ylabel}); }
+  if (p.ride_y !== undefined) { set(ride.y_range, {start: p.ride_y[0], end: p.ride_y[1]}); }
+  if (p.ride_x !== undefined) { set(ride.x_range, {start: p.ride_x[0], end: p.ride_x[1]}); }
+  if (p.map_range !== undefined) { set(mapper, {low: p.map_range[0], high: p.map_range[1]}); }
+  if (p.map_title !== undefined) { set(floor.title, {text: p.map_title}); }
+  if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1]}); }
+  if (p.span !== undefined) { set(span, {location: p.span}); }
+  if (p.state !== undefined) {
+    set(state, {data: {json: [p.state]}});
+    // the committed state in the page's address: a link that reopens the same design. Written
+    // once the changes pause (history.replaceState costs the page ~8 ms, a same-document
+    // navigation, before its repaint)
+    const s = JSON.parse(p.state);
+    if (s.error === null) {
+      clearTimeout(window.__railride_url);
+      window.__railride_url = setTimeout(() => {
+      const q = new URLSearchParams();
+      for (const [k, v] of Object.entries(s.overrides)) { q.set(k, String(v)); }
+      if (s.point_name == 'custom') { q.set('x_m', s.point[1]); q.set('y_m', s.point[2]); }
+      else { q.set('point', s.point[0]); }
+      q.set('spectrum', s.spectrum);
+      q.set('coherence', s.coherence);
+      if (s.ride_view != 'index') { q.set('ride_view', s.ride_view); }
+      if (s.definition != s.paper_definition) { q.set('definition', s.definition); }
+      if (s.v_range[0] != s.v_limits[0]) { q.set('v_min_kmh', s.v_range[0]); }
+      if (s.v_range[1] != s.v_limits[1]) { q.set('v_max_kmh', s.v_range[1]); }
+      q.set('v_kmh', s.v_kmh);
+      history.replaceState(null, '', '?' + q.toString());
+      }, 250);
+    }
+  }
+};
+// Views mostly out of the window (less than a fifth in sight: the PSD plot and the modes
+// table below the fold of a 1000 px window) get their changes when they come into sight: each
+// costs the page's repaint 10-30 ms (benchmarks/README.md, explorer section).
+const defer = window.__railride_defer || (window.__railride_defer = {shown: {}, pending: {}});
+const group_of = (name) => (name.startsWith('psd_') || name == 'mode_lines') ? 'psd'
+    : ((name == 'modes') ? 'modes' : null);
+const PSD_PROPS = ['psd_title', 'psd_y'];
+if (defer.observer === undefined) {
+  const els = {};
+  for (const [g, m] of [['psd', psd], ['modes', tables.modes]]) {
+    const v = Bokeh.index.find_one(m);
+    if (v != null) { els[g] = v.el; }
+  }
+  if (Object.keys(els).length == 2) {
+    defer.observer = new IntersectionObserver((entries) => {
+      for (const e of entries) {
+        const g = e.target.dataset.railrideGroup;
+        defer.shown[g] = e.isIntersecting && e.intersectionRatio >= 0.2;
+        const h = defer.pending[g];
+        if (defer.shown[g] && h !== undefined) {
+          delete defer.pending[g];
+          for (const [name, cols] of Object.entries(h.sources)) { write(name, cols); }
+          show(h.props);
+        }
+      }
+    }, {threshold: [0, 0.2]});
+    for (const [g, el] of Object.entries(els)) {
+      el.dataset.railrideGroup = g;
+      defer.observer.observe(el);
+    }
   }
 }
+const later = (g) => g !== null && defer.shown[g] === false;
+const held = (g) => defer.pending[g] || (defer.pending[g] = {sources: {}, props: {}});
+for (const [name, c] of Object.entries(meta.sources)) {
+  const cols = {};
+  for (const [col, x] of Object.entries(c)) { cols[col] = take(x); }
+  const g = group_of(name);
+  if (later(g)) { const h = held(g).sources; h[name] = Object.assign(h[name] || {}, cols); }
+  else { write(name, cols); }
+}
+const p = Object.assign({}, meta.props);
+if (later('psd')) {
+  for (const k of PSD_PROPS) { if (k in p) { held('psd').props[k] = p[k]; delete p[k]; } }
+}
+show(p);
 """
 
 

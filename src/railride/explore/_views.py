@@ -1,7 +1,7 @@
 """The explorer's plots and tables (Bokeh models), empty: the page fills them from the bundle.
 
 Named models: ``ride_<scenario>_<body>`` and ``psd_<scenario>_<body>`` (the curves' sources),
-``ride_plot`` (the ride figure), ``mode_lines``, ``modes`` and ``modes_table``, ``comfort``
+``ride_plot`` and ``psd_plot`` (the figures), ``mode_lines``, ``modes`` and ``modes_table``, ``comfort``
 and ``comfort_table``, ``floor`` (the floor map's figure), ``floor_map`` (its cells) and ``floor_point`` (the chosen point).
 """
 
@@ -57,6 +57,7 @@ def psd_figure():
         x_range=Range1d(start=0.0, end=30.0),
         y_range=Range1d(start=1e-8, end=1.0),
         tools=TOOLS,
+        name="psd_plot",
     )
 
 
