@@ -377,10 +377,10 @@ def test_views_out_of_sight_get_the_change_when_they_come_into_sight(page):
     """The PSD plot and the modes table below a 1000 px window's fold are updated when
     scrolled into view (the page's repaint is then ~30 ms shorter); oracle: a page of the same
     server tall enough to show them, given the same design (the same cached grid: equal)."""
-    base = page.url.split("?")[0]
     tall = page.context.browser.new_page(viewport={"width": 1180, "height": 2200})
     try:
-        tall.goto(base)
+        page.wait_for_timeout(400)  # the address written (250 ms after the last change)
+        tall.goto(page.url)  # the same state as the page's
         tall.wait_for_function(JS_READY)
         page.evaluate("window.scrollTo(0, 0)")
         page.wait_for_timeout(100)  # the visibility of the views observed
@@ -390,6 +390,9 @@ def test_views_out_of_sight_get_the_change_when_they_come_into_sight(page):
             rev = state(pg)["revision"]
             js(pg, "model('slider_ks').setv({value: 1.21e6, value_throttled: 1.21e6});")
             wait_state(pg, f"s.revision > {rev} && s.overrides.ks == 1.21e6")
+        mine, theirs = state(page), state(tall)
+        for key in ("overrides", "point", "spectrum", "coherence", "v_kmh", "definition"):
+            assert mine[key] == theirs[key], key
         expected = {
             (name, col): column(tall, name, col)
             for name, col in (("psd_current_flexible", "psd"), ("modes", "f_undamped_hz"))
@@ -405,6 +408,7 @@ def test_views_out_of_sight_get_the_change_when_they_come_into_sight(page):
             + JS_MODEL
             + "return model('psd_current_flexible').data.psd[a[0]] == a[1]; }",
             arg=[k, float(new[k])],
+            timeout=60_000,
         )
         for (name, col), values in expected.items():
             np.testing.assert_array_equal(column(page, name, col), values)
