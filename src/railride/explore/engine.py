@@ -12,7 +12,9 @@ frequency grid, the spectrum, the speeds and the wheelset distances only. The ex
 few ``(grid, kernel)`` slots; a design whose lightly damped poles are still resolved by a slot's
 grid (:func:`resolution_ratio` at most :data:`RESOLUTION_LIMIT`) costs one frequency response
 and one matrix product for both car-body variants together. A design whose poles moved out of
-the refined zones gets a new grid (:func:`railride.ride.ride_grid`) and kernel, ~0.2 s.
+the refined zones gets a new grid (:func:`railride.ride.ride_grid`) and kernel; the kernel
+takes the stored columns of the nodes the new grid shares with the cached ones (~78 %) and
+computes only the others (:mod:`railride.explore.kernels`), ~20 ms more than the fast path.
 
 Everything is validated before anything is kept: a design that fails
 (:class:`railride.parameters.ParameterError` or ``ValueError``, with the library's message)
