@@ -341,7 +341,9 @@ class Explorer:
         Memory for one stored speed kernel, MiB (106 MiB for the series-100 car's order-8 grid
         and 341 speeds; beyond it kernels are recomputed per contraction, ~10x slower).
     max_slots : int
-        Grids and kernels kept (least recently used dropped).
+        Grids and kernels kept (least recently used dropped). A kept grid may hold on to the
+        stored kernel it borrows columns from (:mod:`railride.explore.kernels`, at least half of
+        that kernel's columns): memory stays within about one more stored kernel.
     """
 
     def __init__(
