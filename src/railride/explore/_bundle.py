@@ -26,7 +26,7 @@ const write = (name, cols) => {
   const table = tables[name];
   const view = (table === undefined) ? null : Bokeh.index.find_one(table);
   // a table's cells that changed (bokeh 3.9's table view does not redraw on new values of
-  // the same length; redrawing every row re-styles the whole table: ~20 ms a table)
+  // the same length; redrawing every row re-styles the whole table: about 20 ms a table)
   let cells = (view == null || view.grid == null) ? null : [];
   for (const col of Object.keys(cols)) {
     if (cells === null) { break; }
@@ -57,7 +57,7 @@ const show = (p) => {
   if (p.state !== undefined) {
     set(state, {data: {json: [p.state]}});
     // the committed state in the page's address: a link that reopens the same design. Written
-    // once the changes pause (history.replaceState costs the page ~8 ms, a same-document
+    // once the changes pause (history.replaceState costs the page about 8 ms, a same-document
     // navigation, before its repaint)
     const s = JSON.parse(p.state);
     if (s.error === null) {
