@@ -1,4 +1,5 @@
-"""Vehicle parameters: the data model, loading from CSV and validation.
+"""Vehicle parameters: the data model and its validation (the CSV readers are in
+:mod:`railride.parameter_files`, their names importable from here).
 
 A vehicle is a car body on two two-axle bogies (the layout of the paper's Fig. 1).
 All values are SI: kg, kg m^2, m, N/m, N s/m. Longitudinal positions ``x`` are measured
@@ -34,18 +35,16 @@ row, parameter, the value found and what was expected.
 
 from __future__ import annotations
 
-import csv
 import math
 import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pandas as pd
 
-from ._checks import ParameterError, check_instance, check_path
+from ._checks import ParameterError, check_instance
 
 if TYPE_CHECKING:
     from .modeset import ModeSet
@@ -58,10 +57,6 @@ __all__ = [
     "ParameterError",
     "ParameterSpec",
     "Vehicle",
-    "default_modes_path",
-    "load_modes",
-    "load_points",
-    "load_vehicle",
     "moved_points",
     "parameter_table",
     "with_overrides",
@@ -734,273 +729,17 @@ def moved_points(
     return out
 
 
-# ---------------------------------------------------------------------------- loading
-#: Size of a vehicle, analytic modes or floor-points table at most, bytes (the shipped ones
-#: are 0.4-2 kB): a large file given by mistake (a record, a profile) is refused before it is
-#: read instead of being parsed for seconds to say a column is missing.
-MAX_TABLE_BYTES = 1 << 20
+#: The file readers (:mod:`railride.parameter_files`), importable from here as before.
+_FILE_NAMES = ("MAX_TABLE_BYTES", "default_modes_path", "load_modes", "load_points", "load_vehicle")
 
 
-def _read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
-    if not path.is_file():
-        what = "is a directory, not a file" if path.is_dir() else "file not found"
-        raise ParameterError(f"{path}: {what}")
-    size = path.stat().st_size
-    if size > MAX_TABLE_BYTES:
-        raise ParameterError(
-            f"{path}: {size:,} bytes: expected a table of columns {list(required)} of at "
-            f"most {MAX_TABLE_BYTES:,} bytes (is it the right file? a mode set of "
-            "nodes and shapes is a CSV with columns node and w, or UFF)"
-        )
-    try:
-        table = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
-    except pd.errors.EmptyDataError:
-        raise ParameterError(
-            f"{path}: empty file (no header); expected columns {list(required)}"
-        ) from None
-    except (ValueError, OSError, UnicodeDecodeError) as exc:  # pandas: ParserError et al.
-        raise ParameterError(f"{path}: not a readable CSV table ({exc})") from None
-    table.columns = [str(c).strip() for c in table.columns]
-    _check_unique_header(path)
-    missing = [c for c in required if c not in table.columns]
-    if missing:
-        raise ParameterError(
-            f"{path}: missing column(s) {missing}; expected columns {list(required)}"
-        )
-    return table
+def __getattr__(name: str) -> Any:
+    # PEP 562: the readers import this module, so they are looked up when first asked for
+    if name in _FILE_NAMES:
+        from . import parameter_files
 
-
-def _check_unique_header(path: Path) -> None:
-    """Refuse a header naming a column twice (pandas would rename the second ``value.1`` and
-    the first would be read silently, even where the two disagree)."""
-    try:
-        with open(path, newline="") as handle:
-            header = [c.strip() for c in next(csv.reader(handle), [])]
-    except (OSError, UnicodeDecodeError, csv.Error):
-        return  # pandas has read it; nothing more to say here
-    twice = sorted({c for c in header if header.count(c) > 1})
-    if twice:
-        raise ParameterError(
-            f"{path}: column(s) {twice} appear more than once in the header; expected each "
-            "column once"
-        )
-
-
-def _number(path: Path, what: str, text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise _fail(str(path), what, text, "a number") from None
-    if not math.isfinite(value):
-        raise _fail(str(path), what, text, "a finite number")
-    return value
-
-
-def default_modes_path(vehicle_path: str | Path) -> Path:
-    """``<stem>_modes.csv`` beside a vehicle file: where :func:`load_vehicle` looks by default.
-
-    Parameters
-    ----------
-    vehicle_path : str or Path
-        The vehicle parameter file.
-
-    Returns
-    -------
-    Path
-        The modes file's path (whether it exists is not checked).
-    """
-    path = check_path("vehicle_path", vehicle_path)
-    return path.with_name(f"{path.stem}_modes.csv")
-
-
-def load_modes(path: str | Path, plausibility: bool = True) -> tuple[FlexibleMode, ...]:
-    """Read and validate a flexible-mode table (``kind, order, f_hz, zeta``).
-
-    Parameters
-    ----------
-    path : str or Path
-        CSV with columns ``kind`` (bending, torsion), ``order`` (>= 1), ``f_hz`` (free-free
-        natural frequency, Hz) and ``zeta`` (damping ratio, dimensionless).
-    plausibility : bool
-        False: skip the plausible ranges of :data:`MODE_SPEC` (the hard limits still apply).
-
-    Returns
-    -------
-    tuple of FlexibleMode
-        In file order.
-
-    Raises
-    ------
-    ParameterError
-        Every error names this file and the row (the file's line number): a missing file or
-        column, a non-numeric or out-of-range value, a duplicate mode.
-    """
-    path = check_path("modes", path)
-    table = _read_csv(path, ("kind", "order", "f_hz", "zeta"))
-    modes = []
-    for i, (_, row) in enumerate(table.iterrows()):
-        what = f"row {i + 2}"
-        order = _number(path, f"{what}: 'order'", row["order"])
-        if order != int(order):
-            raise _fail(str(path), f"{what}: 'order'", row["order"], "an integer >= 1")
-        mode = FlexibleMode(
-            kind=row["kind"].strip(),
-            order=int(order),
-            f_hz=_number(path, f"{what}: 'f_hz'", row["f_hz"]),
-            zeta=_number(path, f"{what}: 'zeta'", row["zeta"]),
-        )
-        modes.append(
-            _check_mode(mode, str(path), f"{what} (mode {mode.kind} {mode.order})", plausibility)
-        )
-    _check_mode_set(tuple(modes), str(path))
-    return tuple(modes)
-
-
-def load_vehicle(
-    path: str | Path,
-    modes: str | Path | None = None,
-    *,
-    rigid: bool = False,
-    plausibility: bool = True,
-    equipment: str | Path | None = None,
-) -> Vehicle:
-    """Read and validate a vehicle parameter table.
-
-    Parameters
-    ----------
-    path : str or Path
-        CSV with columns ``symbol, value, unit`` (``description``, ``source`` optional), one
-        row per symbol of :data:`PARAMETER_SPEC`; ``unit`` must be the SI unit listed there.
-    modes : str or Path, optional
-        Flexible-mode table (:func:`load_modes`), or a tabulated mode set (UFF ``.unv``/
-        ``.uff``, or the mode-set CSV: :func:`railride.modeset.load_mode_set`), told apart by
-        extension and content. Default: ``<stem>_modes.csv`` beside ``path``
-        (:func:`default_modes_path`), which must then exist: a missing modes file is an
-        error, never silently a rigid car body.
-    rigid : bool
-        True: a vehicle without flexible modes (a rigid car body), no modes file read.
-    plausibility : bool
-        False: skip the plausibility ranges (:data:`PARAMETER_SPEC`, :data:`MODE_SPEC`) for
-        an unusual study; the hard limits are always checked.
-    equipment : str or Path, optional
-        Under-floor equipment CSV (:func:`railride.equipment.load_equipment`).
-
-    Returns
-    -------
-    Vehicle
-
-    Raises
-    ------
-    ParameterError
-        Missing file, column or row; duplicate or unknown symbol; non-numeric value; wrong
-        unit; value out of range; inconsistent geometry; bad or missing mode table (naming
-        the modes file).
-    TypeError
-        ``path`` or ``modes`` not a path, ``rigid``/``plausibility`` not a bool.
-    """
-    path = check_path("path", path)
-    for name, flag in (("rigid", rigid), ("plausibility", plausibility)):
-        if not isinstance(flag, bool):
-            raise TypeError(f"{name} = {flag!r}: expected True or False")
-    if rigid and modes is not None:
-        raise ValueError(f"modes = {str(modes)!r} and rigid=True: give one or the other")
-    table = _read_csv(path, ("symbol", "value", "unit"))
-    values: dict[str, Any] = {}  # floats, keyword arguments of Vehicle
-    for i, (_, row) in enumerate(table.iterrows()):
-        symbol = row["symbol"].strip()
-        what = f"row {i + 2}, parameter {symbol!r}"
-        if symbol not in PARAMETER_SPEC:
-            raise _fail(
-                str(path), f"row {i + 2}: 'symbol'", symbol, f"one of {sorted(PARAMETER_SPEC)}"
-            )
-        if symbol in values:
-            raise _fail(str(path), what, row["value"], "each symbol once (duplicate row)")
-        unit = PARAMETER_SPEC[symbol].unit
-        if row["unit"].strip() != unit:
-            raise _fail(str(path), f"{what}: unit", row["unit"], f"{unit!r} (SI)")
-        values[symbol] = _number(path, what, row["value"])
-    missing = [s for s in PARAMETER_SPEC if s not in values]
-    if missing:
-        hint = (
-            " (width: the overall car-body width in m, against which floor points are "
-            "checked; add a row 'width,<value>,m,car-body width,<source>')"
-            if "width" in missing
-            else ""
-        )
-        raise ParameterError(f"{path}: missing parameter row(s) {missing}{hint}")
-    if rigid:
-        mode_list: tuple[FlexibleMode, ...] = ()
-    else:
-        modes_path = default_modes_path(path) if modes is None else check_path("modes", modes)
-        if modes is None and not modes_path.exists():
-            raise ParameterError(
-                f"{path}: no flexible-mode file {modes_path} (the default beside the vehicle "
-                "file); give the modes file (modes=PATH, CLI --modes PATH), or ask for a rigid "
-                "car body (rigid=True, CLI --rigid)"
-            )
-        from .modeset import is_mode_set_file, load_mode_set
-
-        if is_mode_set_file(modes_path):
-            vehicle = Vehicle(**values, source=str(path), plausibility=plausibility)
-            return _with_equipment(replace(vehicle, mode_set=load_mode_set(modes_path)), equipment)
-        mode_list = load_modes(modes_path, plausibility)
-    vehicle = Vehicle(**values, modes=mode_list, source=str(path), plausibility=plausibility)
-    return _with_equipment(vehicle, equipment)
-
-
-def _with_equipment(vehicle: Vehicle, equipment: str | Path | None) -> Vehicle:
-    if equipment is None:
-        return vehicle
-    from .equipment import load_equipment
-
-    return replace(vehicle, equipment=load_equipment(equipment, vehicle))
-
-
-def load_points(path: str | Path, vehicle: Vehicle | None = None) -> dict[str, FloorPoint]:
-    """Read named floor points (``name, x_m, y_m``); with ``vehicle``, check they lie on its floor.
-
-    Parameters
-    ----------
-    path : str or Path
-        CSV with columns ``name``, ``x_m`` (from the rear end, m) and ``y_m`` (to the right, m).
-    vehicle : Vehicle, optional
-        With a vehicle every point must satisfy 0 <= x <= L and |y| <= width/2 of that car: a
-        points file made for another car whose points fall off this one is refused.
-
-    Returns
-    -------
-    dict of str to FloorPoint
-        In file order.
-
-    Raises
-    ------
-    ParameterError
-        A missing file or column, an empty or duplicate name, a non-numeric coordinate, or a
-        point off the vehicle's floor (naming file, row and value).
-    TypeError
-        If ``path`` is not a path or ``vehicle`` not a Vehicle.
-    """
-    path = check_path("path", path)
-    if vehicle is not None:
-        check_instance("vehicle", vehicle, Vehicle, "a railride.parameters.Vehicle or None")
-    table = _read_csv(path, ("name", "x_m", "y_m"))
-    points: dict[str, FloorPoint] = {}
-    for i, (_, row) in enumerate(table.iterrows()):
-        name = row["name"].strip()
-        if not name:
-            raise _fail(str(path), f"row {i + 2}: 'name'", name, "a non-empty name")
-        if name in points:
-            raise _fail(str(path), f"row {i + 2}: point", name, "each name once (duplicate)")
-        what = f"row {i + 2}, point {name!r}"
-        x = _number(path, f"{what}: 'x_m'", row["x_m"])
-        y = _number(path, f"{what}: 'y_m'", row["y_m"])
-        if vehicle is not None:
-            try:
-                vehicle.check_floor(x, y, f"{path}: {what}", ("'x_m'", "'y_m'"))
-            except ParameterError as exc:
-                raise ParameterError(f"{exc} (is this points file made for another car?)") from None
-        points[name] = FloorPoint(name, x, y)
-    return points
+        return getattr(parameter_files, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def parameter_table(vehicle: Vehicle) -> pd.DataFrame:
