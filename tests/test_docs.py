@@ -243,7 +243,7 @@ def test_walk_finds_the_public_api():
     names = {qual for qual, _, _ in CALLABLES}
     for expected in (
         "railride.replication.claims.load_claims",
-        "railride.parameters.load_vehicle",
+        "railride.parameter_files.load_vehicle",
         "railride.response.output_psd",
         "railride.transfer.wheel_transfer",
         "railride.track.TrackSpectrum",
