@@ -59,6 +59,23 @@ def _grouped_pair_products(g: np.ndarray, x_m: np.ndarray):
     return diag, groups
 
 
+def _checked_run(
+    speeds_m_s: ArrayLike, wheel_x_m: ArrayLike, cache_mib: float, max_block_mib: float
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """The arguments every kernel constructor shares, checked: speeds (m/s), wheelset
+    positions (m), the cache and block sizes (MiB); each refused with a message naming it."""
+    speeds = check_speeds(speeds_m_s)
+    block = check_number(
+        "max_block_mib", max_block_mib, 0.0, unit="MiB", open_lo=True, kind_error=ValueError
+    )
+    if not (isinstance(cache_mib, (int, float, np.integer, np.floating)) and cache_mib >= 0):
+        raise ValueError(f"cache_mib = {cache_mib!r}: expected a number >= 0 (MiB)")
+    x = np.asarray(wheel_x_m, dtype=float)
+    if x.ndim != 1 or x.size < 1 or not np.all(np.isfinite(x)):
+        raise ValueError(f"wheel_x_m = {wheel_x_m!r}: expected a 1-D array of finite positions (m)")
+    return speeds, x, block
+
+
 @dataclass(frozen=True, eq=False)
 class SpeedKernel:
     """The speed-dependent factor of the ride-index contraction, on one grid, for many speeds.
@@ -150,20 +167,10 @@ class SpeedKernel:
             raise TypeError(f"grid = {grid!r}: expected a railride.grid.FrequencyGrid")
         if not isinstance(spectrum, trk.TrackSpectrum):
             raise TypeError(f"spectrum = {spectrum!r}: expected a railride.track.TrackSpectrum")
-        speeds = check_speeds(speeds_m_s)
-        max_block_mib = check_number(
-            "max_block_mib", max_block_mib, 0.0, unit="MiB", open_lo=True, kind_error=ValueError
-        )
+        speeds, x, max_block_mib = _checked_run(speeds_m_s, wheel_x_m, cache_mib, max_block_mib)
         delay_rtol = check_number(
             "delay_rtol", delay_rtol, 0.0, unit="-", open_lo=True, kind_error=ValueError
         )
-        if not (isinstance(cache_mib, (int, float, np.integer, np.floating)) and cache_mib >= 0):
-            raise ValueError(f"cache_mib = {cache_mib!r}: expected a number >= 0 (MiB)")
-        x = np.asarray(wheel_x_m, dtype=float)
-        if x.ndim != 1 or x.size < 1 or not np.all(np.isfinite(x)):
-            raise ValueError(
-                f"wheel_x_m = {wheel_x_m!r}: expected a 1-D array of finite positions (m)"
-            )
         check_delay_resolution(grid, float(x.max() - x.min()), float(speeds.min()), delay_rtol)
         f = np.asarray(grid.f_hz, dtype=float)
         return cls._stored(f, spectrum, speeds, x, cache_mib, max_block_mib, _panel_factors(grid))
@@ -210,17 +217,7 @@ class SpeedKernel:
             raise ValueError(
                 f"f_hz = {f_hz!r}: expected a 1-D array of finite frequencies > 0 (Hz)"
             )
-        speeds = check_speeds(speeds_m_s)
-        max_block_mib = check_number(
-            "max_block_mib", max_block_mib, 0.0, unit="MiB", open_lo=True, kind_error=ValueError
-        )
-        if not (isinstance(cache_mib, (int, float, np.integer, np.floating)) and cache_mib >= 0):
-            raise ValueError(f"cache_mib = {cache_mib!r}: expected a number >= 0 (MiB)")
-        x = np.asarray(wheel_x_m, dtype=float)
-        if x.ndim != 1 or x.size < 1 or not np.all(np.isfinite(x)):
-            raise ValueError(
-                f"wheel_x_m = {wheel_x_m!r}: expected a 1-D array of finite positions (m)"
-            )
+        speeds, x, max_block_mib = _checked_run(speeds_m_s, wheel_x_m, cache_mib, max_block_mib)
         return cls._stored(f, spectrum, speeds, x, cache_mib, max_block_mib, None)
 
     @classmethod
