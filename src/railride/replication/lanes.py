@@ -3,7 +3,10 @@
 The measures of :data:`railride.replication.measures.LANES` read only the ride-index sweeps
 and the speeds; a :class:`LaneContext` serves them the sweeps of several readings (or of one
 reading at several side-wall y) as arrays (lane, speed), so that :func:`evaluate_lanes`
-evaluates such a claim for all of them in one pass. A lane's value is the one reading's to the
+evaluates such a claim for all of them in one pass. The measures of
+:data:`railride.replication.measures.PSD_LANES` read only PSDs and the vehicle; a
+:class:`PsdLanes` serves them the PSDs of several readings of one vehicle variant as arrays
+(lane, frequency) (:func:`evaluate_psd_lanes`). A lane's value is the one reading's to the
 bit (the same operations per element, in the same order; ``tests/replication/test_lanes.py``).
 :mod:`railride.replication.scan` and :mod:`railride.replication.regions` use it.
 """
@@ -18,12 +21,20 @@ import numpy as np
 from .. import track as trk
 from ..parameters import FloorPoint
 from .claims import judge_lanes
-from .measures import LANES
+from .context import V_PSD
+from .measures import LANES, PSD_LANES
 
 if TYPE_CHECKING:
     from .scan import ReadingContext
 
-__all__ = ["LaneContext", "evaluate_lanes", "lane_claims"]
+__all__ = [
+    "LaneContext",
+    "PsdLanes",
+    "evaluate_lanes",
+    "evaluate_psd_lanes",
+    "lane_claims",
+    "psd_lane_claims",
+]
 
 
 def _fmt(value) -> str:
@@ -124,6 +135,193 @@ class LaneContext:
             f"LaneContext has no {name!r}: only the measures of LANES (sweeps and speeds) "
             "take several readings at once"
         )
+
+
+class PsdLanes:
+    """Several readings' claims contexts of one vehicle variant at once, for :data:`PSD_LANES`.
+
+    The lanes are :class:`ReadingContext` objects with the same vehicle variant (one object of
+    the bank's): readings that differ in the points (direction of the points' mirror, side-wall
+    y), the spectrum's amplitude and cross-level, or one reading at several side-wall y.
+    :meth:`psd` gives each PSD as an array (lane, frequency): row k is lane k's own
+    :meth:`ReadingContext.psd`, to the bit. Only what those measures read is served
+    (``psd``, ``psd_at``, ``psd_weights``, ``mode_hz``, ``vehicle``); anything else raises.
+
+    Parameters
+    ----------
+    lanes : sequence of ReadingContext
+        The readings' contexts, all of one vehicle variant.
+
+    Raises
+    ------
+    ValueError
+        If ``lanes`` is empty or the lanes' vehicle variants differ.
+    """
+
+    def __init__(self, lanes: Sequence[ReadingContext]):
+        self.lanes = list(lanes)
+        if not self.lanes:
+            raise ValueError("lanes: at least one context is needed")
+        self._vehicle = self.lanes[0]._vehicle
+        if any(c._vehicle is not self._vehicle for c in self.lanes):
+            raise ValueError("lanes: every context needs the same vehicle variant")
+        if any(c.bank is not self.lanes[0].bank for c in self.lanes):
+            raise ValueError("lanes: every context needs the same bank")
+        self.bank = self.lanes[0].bank
+        self._cache: dict = {}
+        self.touched: set[str] = set()
+
+    @property
+    def vehicle(self):
+        """The lanes' vehicle variant."""
+        self.touched.add("vehicle")
+        return self._vehicle
+
+    def mode_hz(self, name: str) -> float:
+        """:meth:`ReadingContext.mode_hz` (the same for every lane)."""
+        self.touched.add("psd")
+        return self.bank.mode_hz(self._vehicle, name)
+
+    def psd_weights(self) -> np.ndarray:
+        """:meth:`ReadingContext.psd_weights` (the same for every lane)."""
+        self.touched.add("psd")
+        return self.bank.psd_grid(self._vehicle).weights
+
+    def psd(self, body: str, coherence: str = "partial", v_m_s: float = V_PSD, quantity="vertical"):
+        """:meth:`ReadingContext.psd` of every lane: the frequencies and, by name, the PSDs
+        as arrays (lane, frequency)."""
+        self.touched.add("psd")
+        key = ("psd", body, coherence, float(v_m_s), quantity)
+        if key not in self._cache:
+            f = self.bank.psd_grid(self._vehicle).f_hz
+            self._cache[key] = (f, self._spectra(body, coherence, v_m_s, quantity, None))
+        return self._cache[key]
+
+    def psd_at(self, body: str, coherence: str, v_m_s: float, f_hz, point: str) -> np.ndarray:
+        """:meth:`ReadingContext.psd_at` of every lane, (lane, frequency)."""
+        self.touched.add("psd")
+        return self._spectra(body, coherence, v_m_s, "vertical", f_hz)[point]
+
+    def _spectra(self, body, coherence, v_m_s, quantity, f_hz):
+        # ReadingContext._spectra per element: the same products and sums, the lanes on a
+        # trailing axis (channel, frequency, lane), transposed at the end
+        from .scan import _Lazy
+
+        bank = self.bank
+        ch = bank.channels(self._vehicle, body, v_m_s, f_hz)
+        f = bank.psd_grid(self._vehicle).f_hz if f_hz is None else np.asarray(f_hz, float)
+        unit = bank.unit_psds(f, v_m_s)
+        mixes: dict[bytes, np.ndarray] = {}
+        s0 = np.empty((f.size, len(self.lanes)))
+        s1 = np.empty_like(s0)
+        for k, c in enumerate(self.lanes):
+            mix = c._mix(coherence)
+            mk = mix.tobytes()
+            if mk not in mixes:
+                mixes[mk] = unit @ mix.T  # (Nf, channel), as each lane computes it
+            s0[:, k], s1[:, k] = mixes[mk][:, 0], mixes[mk][:, 1]
+        if quantity == "vertical":
+            arrays = [c._point_arrays(body) for c in self.lanes]
+            names = arrays[0][0]
+            if any(a[0] != names for a in arrays):
+                raise ValueError("lanes: every context needs the same point names")
+            xi = np.array([a[1] for a in arrays], dtype=int)  # (lane, point)
+            y = np.array([a[2] for a in arrays])  # (lane, point)
+            p = ch["vertical"]  # (ch, Nf, x, 3)
+
+            def one(j):
+                pj, yj = p[:, :, xi[:, j]], y[:, j]  # (ch, Nf, lane, 3), (lane,)
+                quad = pj[..., 0] + (2.0 * yj) * pj[..., 1] + (yj * yj) * pj[..., 2]
+                return np.ascontiguousarray((quad[0] * s0 + quad[1] * s1).T)
+
+        elif quantity == "roll":
+            arrays = [c._point_arrays(body) for c in self.lanes]
+            names = arrays[0][0]
+            xi = np.array([a[1] for a in arrays], dtype=int)
+
+            def one(j):
+                quad = ch["roll"][:, :, xi[:, j]]  # (ch, Nf, lane)
+                return np.ascontiguousarray((quad[0] * s0 + quad[1] * s1).T)
+
+        elif quantity == "modal":
+            names = ch["modal_names"]
+
+            def one(j):
+                quad = ch["modal"][:, :, j][..., None]  # (ch, Nf, 1)
+                return np.ascontiguousarray((quad[0] * s0 + quad[1] * s1).T)
+
+        else:
+            raise ValueError(f"quantity = {quantity!r}: expected 'vertical', 'roll' or 'modal'")
+        return _Lazy(names, one)
+
+    def __getattr__(self, name: str):
+        raise AttributeError(
+            f"PsdLanes has no {name!r}: only the measures of PSD_LANES (PSDs, the vehicle and "
+            "its modes) take several readings at once"
+        )
+
+
+def psd_lane_claims(items: Sequence[tuple]) -> list[tuple]:
+    """The parsed claims (:func:`_claim_list`) whose measure takes PSD lanes (:data:`PSD_LANES`).
+
+    Parameters
+    ----------
+    items : sequence of tuple
+        Parsed claims ``(id, measure, paper values, op, tolerance)``.
+
+    Returns
+    -------
+    list of tuple
+    """
+    return [it for it in items if it[1].__name__[2:] in PSD_LANES]
+
+
+def evaluate_psd_lanes(
+    lanes: Sequence[ReadingContext], items: Sequence[tuple], block: int = 256
+) -> dict[str, tuple[list[str], np.ndarray, np.ndarray, tuple[str, ...]]]:
+    """Claims of :data:`PSD_LANES` in many contexts at once (:class:`PsdLanes`).
+
+    The contexts are grouped by vehicle variant (one :class:`PsdLanes` per group and block);
+    the results are in the order of ``lanes``.
+
+    Parameters
+    ----------
+    lanes : sequence of ReadingContext
+        The contexts.
+    items : sequence of tuple
+        Parsed claims (:func:`psd_lane_claims`).
+    block : int
+        Lanes per :class:`PsdLanes` (memory ~ block x PSD frequencies x 8 bytes per PSD read).
+
+    Returns
+    -------
+    dict
+        As :func:`evaluate_lanes`: claim id -> (formatted value per lane, pass per lane,
+        error per lane, the touched parts of the context).
+    """
+    n = len(lanes)
+    fmt: dict[str, list] = {cid: [None] * n for cid, *_ in items}
+    oks = {cid: np.zeros(n, bool) for cid, *_ in items}
+    errs = {cid: np.zeros(n) for cid, *_ in items}
+    touched: dict[str, set] = {cid: set() for cid, *_ in items}
+    groups: dict[int, list[int]] = {}
+    for k, c in enumerate(lanes):
+        groups.setdefault(id(c._vehicle), []).append(k)
+    for ks_all in groups.values():
+        for start in range(0, len(ks_all), block):
+            ks = ks_all[start : start + block]
+            ctx = PsdLanes([lanes[k] for k in ks])
+            for cid, fn, ref, op, tol in items:
+                ctx.touched = set()
+                values = np.asarray(fn(ctx))
+                ok, err = judge_lanes(values, ref, op, tol)
+                rows = values.tolist() if values.ndim == 2 else values
+                for j, k in enumerate(ks):
+                    fmt[cid][k] = _fmt(rows[j])
+                oks[cid][ks] = ok
+                errs[cid][ks] = err
+                touched[cid] |= ctx.touched
+    return {cid: (fmt[cid], oks[cid], errs[cid], tuple(sorted(touched[cid]))) for cid in fmt}
 
 
 def lane_claims(items: Sequence[tuple]) -> list[tuple]:

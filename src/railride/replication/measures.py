@@ -11,7 +11,11 @@ for a context whose sweeps have a leading axis of readings (lanes) as well as fo
 (:class:`railride.replication.lanes.LaneContext`): every reduction is over the last (speed)
 axis, a value is a float for one reading and an array over the lanes for several (``(lanes,)``,
 or ``(lanes, k)`` for a claim of k values), and computed by the same operations in the same
-order either way, so a lane's value is the one reading's to the bit.
+order either way, so a lane's value is the one reading's to the bit. The measures of
+:data:`PSD_LANES` read the PSDs (and the vehicle's modes) and are written the same way for a
+context whose PSDs have a leading axis of lanes (:class:`railride.replication.lanes.PsdLanes`);
+the minimum or maximum of a few values is :func:`_pmin` / :func:`_pmax`, Python's ``min`` /
+``max`` element by element.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from .context import COHERENCES, KMH, V_PSD, V_WORST
 __all__ = [
     "LANES",
     "METHODS",
+    "PSD_LANES",
 ]
 
 #: The methods that take a context of several readings at once (module docstring).
@@ -35,6 +40,34 @@ LANES: set[str] = set()
 def _lanes(fn):
     LANES.add(fn.__name__[2:])
     return fn
+
+
+#: The methods that read only PSDs, the vehicle and its modes, and take a context of several
+#: readings (or side-wall y) of one vehicle variant at once (module docstring).
+PSD_LANES: set[str] = set()
+
+
+def _psd_lanes(fn):
+    PSD_LANES.add(fn.__name__[2:])
+    return fn
+
+
+def _pmin(*xs):
+    """Python's ``min(xs)`` element by element (the first of equal values; a later value
+    replaces the current one only if it is smaller), a float for one reading."""
+    out = xs[0]
+    for x in xs[1:]:
+        out = np.where(x < out, x, out)
+    return _out(out)
+
+
+def _pmax(*xs):
+    """Python's ``max(xs)`` element by element (a later value replaces the current one only
+    if it is larger), a float for one reading."""
+    out = xs[0]
+    for x in xs[1:]:
+        out = np.where(x > out, x, out)
+    return _out(out)
 
 
 def _out(x):
@@ -81,14 +114,14 @@ def _window(f, lo, hi):
     return (f >= lo) & (f <= hi)
 
 
-def _max_in(f, p, lo, hi) -> float:
-    return float(np.max(p[_window(f, lo, hi)]))
+def _max_in(f, p, lo, hi):
+    return _out(np.max(p[..., _window(f, lo, hi)], axis=-1))
 
 
-def _max_ratio(f, num, den, lo, hi) -> float:
+def _max_ratio(f, num, den, lo, hi):
     """Largest pointwise ratio num/den in [lo, hi] Hz (both on the same grid)."""
     sel = _window(f, lo, hi)
-    return float(np.max(num[sel] / den[sel]))
+    return _out(np.max(num[..., sel] / den[..., sel], axis=-1))
 
 
 def _second_bending_hz(ctx) -> float:
@@ -144,12 +177,14 @@ def m_wheel_base_gap_b2_300(ctx):
     )
 
 
+@_psd_lanes
 def m_first_bending_peak_A(ctx):
     f, p = ctx.psd("flexible")
     sel = _window(f, 7.0, 12.0)
-    return float(f[sel][np.argmax(p["A"][sel])])
+    return _out(f[sel][np.argmax(p["A"][..., sel], axis=-1)])
 
 
+@_psd_lanes
 def m_second_bending_at_A(ctx):
     return _with_without(ctx, "A", "without_second_bending", _b2_window(ctx))
 
@@ -159,10 +194,12 @@ def m_second_bending_shape_at_centre(ctx):
     return float(abs(bending_shape(2, 0.5 * L, L)) / abs(bending_shape(2, 0.0, L)))
 
 
+@_psd_lanes
 def m_second_bending_at_C(ctx):
     return _with_without(ctx, "C", "without_second_bending", _b2_window(ctx))
 
 
+@_psd_lanes
 def m_first_over_second_bending_peak_C(ctx):
     f, p = ctx.psd("flexible")
     return _max_in(f, p["C"], *_b1_window(ctx)) / _max_in(f, p["C"], *_b2_window(ctx))
@@ -174,13 +211,15 @@ def _averaging_hz(ctx, v_m_s, f_max):
     return fb, fw
 
 
+@_psd_lanes
 def m_averaging_zeros_A(ctx):
     fb, fw = _averaging_hz(ctx, V_PSD, 20.0)
     at = ctx.psd_at("flexible", "partial", V_PSD, np.concatenate([fb, fw]), "A")
     f, p = ctx.psd("flexible")
-    return float(at.max() / p["A"][_window(f, 0.5, 25.0)].max())
+    return _out(at.max(-1) / p["A"][..., _window(f, 0.5, 25.0)].max(-1))
 
 
+@_psd_lanes
 def m_wheel_over_bogie_base_C(ctx):
     worst = 0.0
     for v_kmh in (180.0, 270.0, 300.0):
@@ -188,7 +227,7 @@ def m_wheel_over_bogie_base_C(ctx):
         fb = fb[np.min(np.abs(fb[:, None] - fw[None, :]), axis=1) > 1e-9]  # not also fw
         pw = ctx.psd_at("flexible", "partial", v_kmh / KMH, fw, "C")
         pb = ctx.psd_at("flexible", "partial", v_kmh / KMH, fb, "C")
-        worst = max(worst, float(pw.max() / pb.min()))
+        worst = _pmax(worst, pw.max(-1) / pb.min(-1))
     return worst
 
 
@@ -197,20 +236,23 @@ def _peak_C(ctx, v_kmh, window, body="flexible"):
     return _max_in(f, p["C"], *window)
 
 
+@_psd_lanes
 def m_second_bending_180_over_270_300_C(ctx):
     w = _b2_window(ctx)
-    return _peak_C(ctx, 180.0, w) / max(_peak_C(ctx, 270.0, w), _peak_C(ctx, 300.0, w))
+    return _peak_C(ctx, 180.0, w) / _pmax(_peak_C(ctx, 270.0, w), _peak_C(ctx, 300.0, w))
 
 
+@_psd_lanes
 def m_second_bending_270_over_300_C(ctx):
     w = _b2_window(ctx)
     return _peak_C(ctx, 270.0, w) / _peak_C(ctx, 300.0, w)
 
 
+@_psd_lanes
 def m_first_bending_180_relevance_C(ctx):
     w = _b1_window(ctx)
     r = {v: _peak_C(ctx, v, w) / _peak_C(ctx, v, w, "rigid") for v in (180.0, 270.0, 300.0)}
-    return r[180.0] / min(r[270.0], r[300.0])
+    return r[180.0] / _pmin(r[270.0], r[300.0])
 
 
 def m_wheel_base_distance_b1_270_300(ctx):
@@ -223,28 +265,33 @@ def m_wheel_base_distance_b1_270_300(ctx):
     )
 
 
+@_psd_lanes
 def m_first_bending_peak_270_over_300_C(ctx):
     w = _b1_window(ctx)
     return _peak_C(ctx, 270.0, w) / _peak_C(ctx, 300.0, w)
 
 
 # ---------------------------------------------------------------------------- methods: Sec. 4.2
+@_psd_lanes
 def m_second_bending_at_E(ctx):
     return _with_without(ctx, "E", "without_second_bending", _b2_window(ctx))
 
 
+@_psd_lanes
 def m_first_bending_dominant_ACE(ctx):
     f, p = ctx.psd("flexible")
     lo, hi = _b1_window(ctx)
     band = _window(f, 4.0, 20.0)
-    hits = [lo <= f[band][np.argmax(p[k][band])] <= hi for k in "ACE"]
-    return float(np.mean(hits))
+    peaks = [f[band][np.argmax(p[k][..., band], axis=-1)] for k in "ACE"]
+    return _out(np.mean(np.stack([(lo <= x) & (x <= hi) for x in peaks]), axis=0))
 
 
+@_psd_lanes
 def m_torsion_at_D(ctx):
     return _with_without(ctx, "D", "bending_only", _torsion_window(ctx))
 
 
+@_psd_lanes
 def m_torsion_at_F(ctx):
     return _with_without(ctx, "F", "bending_only", _torsion_window(ctx))
 
@@ -262,42 +309,52 @@ def m_correlated_band_300(ctx):
     return V_PSD / 3.0
 
 
+@_psd_lanes
 def m_roll_C_correlated_over_partial(ctx):
     _, corr = ctx.psd("flexible", "correlated", quantity="roll")
     _, part = ctx.psd("flexible", "partial", quantity="roll")
-    return float(corr["C"].max() / part["C"].max())
+    return _out(corr["C"].max(-1) / part["C"].max(-1))
 
 
+@_psd_lanes
 def m_torsion_roll_C_partial_uncorrelated(ctx):
     w = _torsion_window(ctx)
-    return [
-        _with_without(ctx, "C", "bending_only", w, coh, quantity="roll")
-        for coh in ("partial", "uncorrelated")
-    ]
+    return _outs(
+        *(
+            _with_without(ctx, "C", "bending_only", w, coh, quantity="roll")
+            for coh in ("partial", "uncorrelated")
+        )
+    )
 
 
+@_psd_lanes
 def m_torsion_DF_correlated(ctx):
     w = _torsion_window(ctx)
-    return [_with_without(ctx, p, "bending_only", w, "correlated") for p in "DF"]
+    return _outs(*(_with_without(ctx, p, "bending_only", w, "correlated") for p in "DF"))
 
 
+@_psd_lanes
 def m_second_bending_DF_correlated(ctx):
     w = _b2_window(ctx)
-    return [_with_without(ctx, p, "without_second_bending", w, "correlated") for p in "DF"]
+    return _outs(*(_with_without(ctx, p, "without_second_bending", w, "correlated") for p in "DF"))
 
 
+@_psd_lanes
 def m_second_bending_DF_partial_uncorrelated(ctx):
     w = _b2_window(ctx)
-    return [
-        _with_without(ctx, p, "without_second_bending", w, coh)
-        for coh in ("partial", "uncorrelated")
-        for p in "DF"
-    ]
+    return _outs(
+        *(
+            _with_without(ctx, p, "without_second_bending", w, coh)
+            for coh in ("partial", "uncorrelated")
+            for p in "DF"
+        )
+    )
 
 
+@_psd_lanes
 def m_torsion_DF_uncorrelated(ctx):
     w = _torsion_window(ctx)
-    return [_with_without(ctx, p, "bending_only", w, "uncorrelated") for p in "DF"]
+    return _outs(*(_with_without(ctx, p, "bending_only", w, "uncorrelated") for p in "DF"))
 
 
 def _b1_peak_A(ctx, coherence):
@@ -305,19 +362,22 @@ def _b1_peak_A(ctx, coherence):
     return _max_in(f, p["A"], *_b1_window(ctx))
 
 
+@_psd_lanes
 def m_b1_correlated_over_partial_A(ctx):
     return _b1_peak_A(ctx, "correlated") / _b1_peak_A(ctx, "partial")
 
 
+@_psd_lanes
 def m_b1_uncorrelated_over_partial_A(ctx):
     return _b1_peak_A(ctx, "uncorrelated") / _b1_peak_A(ctx, "partial")
 
 
+@_psd_lanes
 def m_bending_modal_correlated_over_others(ctx):
     _, c = ctx.psd("flexible", "correlated", quantity="modal")
     _, p = ctx.psd("flexible", "partial", quantity="modal")
     _, u = ctx.psd("flexible", "uncorrelated", quantity="modal")
-    return float(min(np.min(c[q] / np.maximum(p[q], u[q])) for q in ("q_b1", "q_b2")))
+    return _pmin(*(np.min(c[q] / np.maximum(p[q], u[q]), axis=-1) for q in ("q_b1", "q_b2")))
 
 
 def _sum_input_over_rail(ctx, coherence):
@@ -334,11 +394,12 @@ def m_common_input_partial_uncorrelated_max(ctx):
     return [float(np.max(_sum_input_over_rail(ctx, c))) for c in ("partial", "uncorrelated")]
 
 
+@_psd_lanes
 def m_torsion_modal_uncorrelated_over_partial(ctx):
     f, u = ctx.psd("flexible", "uncorrelated", quantity="modal")
     _, p = ctx.psd("flexible", "partial", quantity="modal")
     sel = _window(f, *_torsion_window(ctx))
-    return float(np.min(u["q_t1"][sel] / p["q_t1"][sel]))
+    return _out(np.min(u["q_t1"][..., sel] / p["q_t1"][..., sel], axis=-1))
 
 
 # ---------------------------------------------------------------------------- methods: Sec. 4.3
@@ -499,24 +560,26 @@ def m_second_vs_first_bending_index(ctx):
 
 
 # ---------------------------------------------------------------------------- methods: Sec. 5, abstract
+@_psd_lanes
 def m_first_bending_peak_ratio_ACE(ctx):
     f, flex = ctx.psd("flexible")
     _, rig = ctx.psd("rigid")
     w = _b1_window(ctx)
-    return float(min(_max_in(f, flex[p], *w) / _max_in(f, rig[p], *w) for p in "ACE"))
+    return _pmin(*(_max_in(f, flex[p], *w) / _max_in(f, rig[p], *w) for p in "ACE"))
 
 
 def _band_ms(f, p, lo, hi, weights):
-    sel = _window(f, lo, hi)
-    return float(np.sum(weights[sel] * p[sel]))
+    sel = _window(f, lo, hi)  # C-ordered rows: each lane's sum is the one reading's
+    return _out(np.sum(weights[sel] * _speeds_in(p, sel), axis=-1))
 
 
+@_psd_lanes
 def m_torsion_ms_4_20_DF(ctx):
     # 4 and 20 Hz are panel edges of the PSD grid: the quadrature of the band is exact.
     f, flex = ctx.psd("flexible")
     _, bend = ctx.psd("bending_only")
     w = ctx.psd_weights()
-    return [_band_ms(f, flex[p], 4, 20, w) / _band_ms(f, bend[p], 4, 20, w) for p in "DF"]
+    return _outs(*(_band_ms(f, flex[p], 4, 20, w) / _band_ms(f, bend[p], 4, 20, w) for p in "DF"))
 
 
 @_lanes
@@ -539,18 +602,20 @@ def m_coherence_spread_flexible(ctx):
     return _out(np.max([_spread(ctx, "flexible", p).max(-1) for p in ctx.points], 0) - 1.0)
 
 
+@_psd_lanes
 def m_torsion_modal_correlated(ctx):
     _, c = ctx.psd("flexible", "correlated", quantity="modal")
     _, p = ctx.psd("flexible", "partial", quantity="modal")
-    return float(c["q_t1"].max() / p["q_t1"].max())
+    return _out(c["q_t1"].max(-1) / p["q_t1"].max(-1))
 
 
+@_psd_lanes
 def m_modal_correlated_over_uncorrelated(ctx):
     _, cr = ctx.psd("rigid", "correlated", quantity="modal")
     _, ur = ctx.psd("rigid", "uncorrelated", quantity="modal")
     _, cf = ctx.psd("flexible", "correlated", quantity="modal")
     _, uf = ctx.psd("flexible", "uncorrelated", quantity="modal")
-    return float(min(np.min(cr["zc"] / ur["zc"]), np.min(cf["q_b1"] / uf["q_b1"])))
+    return _pmin(np.min(cr["zc"] / ur["zc"], axis=-1), np.min(cf["q_b1"] / uf["q_b1"], axis=-1))
 
 
 @_lanes
@@ -562,11 +627,12 @@ def m_coherence_spread_wall_minus_centre(ctx):
     return _out(np.max(shares, 0))
 
 
+@_psd_lanes
 def m_flexible_over_rigid_9_15(ctx):
     f, flex = ctx.psd("flexible")
     _, rig = ctx.psd("rigid")
     w = ctx.psd_weights()  # 9 and 15 Hz are not panel edges: a ~1e-3 error, ample here
-    return float(min(_band_ms(f, flex[p], 9, 15, w) / _band_ms(f, rig[p], 9, 15, w) for p in flex))
+    return _pmin(*(_band_ms(f, flex[p], 9, 15, w) / _band_ms(f, rig[p], 9, 15, w) for p in flex))
 
 
 def _rank(x):

@@ -36,7 +36,14 @@ from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
 from .claims import judge, load_claims, paper_values
 from .context import V_PSD, ClaimContext
-from .lanes import LaneContext, _fmt, evaluate_lanes, lane_claims  # noqa: F401
+from .lanes import (  # noqa: F401
+    LaneContext,
+    _fmt,
+    evaluate_lanes,
+    evaluate_psd_lanes,
+    lane_claims,
+    psd_lane_claims,
+)
 from .measures import METHODS
 from .readings import (
     DEFAULT_READING,
@@ -504,6 +511,7 @@ def scan(
             for j, k in enumerate(ks):
                 got[k] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
             memo.evaluations += len(ks)
+    _psd_lanes_at_levels(readings, contexts, items, memo, lanes)
     rest = [it for it in items if it[0] not in lanes]
     cols: dict[str, list] = {
         k: [] for k in [*FACTORS, "reading", "id", "role", "value", "pass", "error"]
@@ -527,6 +535,45 @@ def scan(
         if progress is not None:
             progress(k + 1, len(readings))
     return pd.DataFrame(cols)
+
+
+#: The factors a claim of PSD_LANES may depend on (it reads PSDs, the vehicle and its modes).
+_PSD_FACTORS = tuple(
+    f for f in FACTORS if any(f in _DEPENDS[t] for t in ("psd", "vehicle", "points"))
+)
+
+
+def _psd_lanes_at_levels(readings, contexts, items, memo, lanes) -> None:
+    """The claims of PSD_LANES in every reading: once per combination of the levels of
+    :data:`_PSD_FACTORS` (in lanes, :func:`evaluate_psd_lanes`), into ``lanes`` (claim id ->
+    reading -> (value, pass, error)) and ``memo.deps``."""
+    psd_items = psd_lane_claims(items)
+    if not psd_items:
+        return
+    pos = [list(FACTORS).index(f) for f in _PSD_FACTORS]
+    first: dict[tuple, int] = {}
+    rep = []  # per reading: its representative's position among the evaluated contexts
+    for r in readings:
+        rep.append(first.setdefault(tuple(r[i] for i in pos), len(first)))
+    reps = [contexts[k] for k in _firsts(rep)]  # the j-th is the first reading of key j
+    res = evaluate_psd_lanes(reps, psd_items)
+    for cid, (fmt, ok, err, touched) in res.items():
+        deps = tuple(f for f in FACTORS if any(f in _DEPENDS[t] for t in touched))
+        if not set(deps) <= set(_PSD_FACTORS):
+            raise RuntimeError(f"claim {cid}: depends on {deps}, more than {_PSD_FACTORS}")
+        if memo.deps.setdefault(cid, deps) != deps:
+            raise RuntimeError(f"claim {cid}: depends on {deps}, before on {memo.deps[cid]}")
+        lanes[cid] = {k: (fmt[j], bool(ok[j]), float(err[j])) for k, j in enumerate(rep)}
+        memo.evaluations += len(reps)
+        memo.hits += len(readings) - len(reps)
+
+
+def _firsts(rep: list[int]) -> list[int]:
+    """The position of the first reading of each representative, in order."""
+    seen: dict[int, int] = {}
+    for k, j in enumerate(rep):
+        seen.setdefault(j, k)
+    return list(seen.values())
 
 
 def read_scan(path: str | Path) -> pd.DataFrame:
@@ -679,6 +726,7 @@ def y_scan(
     base = ReadingContext(bank, reading)
     ctxs = [base.at_side_wall_y(float(y)) for y in ys]
     lanes = evaluate_lanes(ctxs, lane_claims(moving))  # sweep claims: every y at once
+    lanes.update(evaluate_psd_lanes(ctxs, psd_lane_claims(moving)))  # PSD claims too
     recs = []
     rest = [it for it in moving if it[0] not in lanes]
     for k, (y, ctx) in enumerate(zip(ys, ctxs)):
