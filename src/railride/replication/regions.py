@@ -97,7 +97,7 @@ def joint_y_scan(
         Tidy: the factor levels (``y_side_m`` empty), ``y_m``, ``id``, ``value``, ``pass``,
         ``error``.
     """
-    from .lanes import _fmt, evaluate_lanes, lane_claims
+    from .lanes import _fmt, evaluate_lanes, evaluate_psd_lanes, lane_claims, psd_lane_claims
     from .scan import ReadingContext, _claim_list  # the scan's own context and claim list
 
     readings = all_readings() if readings is None else list(readings)
@@ -120,27 +120,42 @@ def joint_y_scan(
             )
             cache[key] = (rec["value"], bool(rec["pass"]), float(rec["error"]))
     # the claims that read only sweeps: every (combination, y) not taken from the level scan
-    # at once, per speed grid (evaluate_lanes); the others one combination and y at a time
-    lane_items = lane_claims(items)
-    lane_ids = {it[0] for it in lane_items}
+    # at once, per speed grid (evaluate_lanes); those that read only PSDs once per distinct
+    # key, at once (evaluate_psd_lanes); the others one combination and y at a time
+    lane_items, psd_items = lane_claims(items), psd_lane_claims(items)
+    lane_ids, psd_ids = [it[0] for it in lane_items], [it[0] for it in psd_items]
     bases: dict[Reading, ReadingContext] = {}
     todo: dict[bytes, list[tuple[ReadingContext, list[tuple]]]] = {}
+    psd_todo: list[tuple[ReadingContext, list[tuple]]] = []
+    pending: set[tuple] = set()  # PSD keys shared by combinations: each computed once
+
+    def keys_of(ids, y, levels):
+        return [
+            (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m") for cid in ids
+        ]
+
     for r in combos:
         levels = r.as_dict()
         for y in y_values_m:
-            keys = [
-                (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
-                for cid in lane_ids
+            keys = [k for k in keys_of(lane_ids, y, levels) if k not in cache]
+            psd_keys = [
+                k for k in keys_of(psd_ids, y, levels) if k not in cache and k not in pending
             ]
-            keys = [k for k in keys if k not in cache]
-            if keys:
+            pending.update(psd_keys)
+            if keys or psd_keys:
                 if r not in bases:
                     bases[r] = ReadingContext(bank, r)
                 at_y = bases[r].at_side_wall_y(float(y))
-                todo.setdefault(at_y._speeds.tobytes(), []).append((at_y, keys))
-    for group in todo.values():
+                if keys:
+                    todo.setdefault(at_y._speeds.tobytes(), []).append((at_y, keys))
+                if psd_keys:
+                    psd_todo.append((at_y, psd_keys))
+    groups = [(evaluate_lanes, lane_items, group) for group in todo.values()]
+    if psd_todo:
+        groups.append((evaluate_psd_lanes, psd_items, psd_todo))
+    for evaluate, group_items, group in groups:
         need = {k[0] for _, keys in group for k in keys}
-        res = evaluate_lanes([c for c, _ in group], [it for it in lane_items if it[0] in need])
+        res = evaluate([c for c, _ in group], [it for it in group_items if it[0] in need])
         for j, (_, keys) in enumerate(group):
             for key in keys:
                 lane_fmt, lane_ok, lane_err, _ = res[key[0]]
