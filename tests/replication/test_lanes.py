@@ -19,7 +19,7 @@ from railride.replication import lanes as L
 from railride.replication import readings as R
 from railride.replication import scan as S
 from railride.replication.claims import judge, judge_lanes, load_claims
-from railride.replication.measures import LANES, METHODS
+from railride.replication.measures import LANES, METHODS, PSD_LANES
 
 CLAIMS = load_claims()
 ITEMS = S._claim_list(CLAIMS)
@@ -33,6 +33,31 @@ LANE_READINGS = [
     for i in ("wb_en", "ms_4_20")
     for s in R.FACTORS["speed_step_m_s"]
 ]
+
+
+#: Readings that differ in every factor a PSD depends on within a vehicle variant (the points'
+#: end and side-wall y, the spectrum's amplitude and cross-level), and two other vehicle
+#: variants (arm, modal mass), so that the lanes are grouped by vehicle.
+PSD_READINGS = [
+    R.DEFAULT_READING.replace(direction=d, y_side_m=y, cross_level=c, amplitude=a)
+    for d in R.FACTORS["direction"]
+    for y in R.FACTORS["y_side_m"]
+    for c in R.FACTORS["cross_level"]
+    for a in ("fra6", "table1")
+] + [
+    R.DEFAULT_READING.replace(arm_b_m="2.2"),
+    R.DEFAULT_READING.replace(bending_mass_ratio="0.5", amplitude="table1_x10"),
+]
+
+
+def _assert_same(lanes, plain):
+    for cid, (fmt, ok, err, _) in lanes.items():
+        for k, rows in enumerate(plain):
+            assert fmt[k] == rows[cid]["value"], (cid, k)
+            assert bool(ok[k]) == rows[cid]["pass"], (cid, k)
+            assert float(err[k]) == rows[cid]["error"] or (
+                math.isinf(err[k]) and math.isinf(rows[cid]["error"])
+            ), (cid, k)
 
 
 @pytest.fixture(scope="module")
@@ -137,3 +162,50 @@ def test_a_lane_context_serves_only_sweeps_and_one_speed_grid(bank):
         L.LaneContext([])
     with pytest.raises(AttributeError, match="psd"):
         getattr(L.LaneContext([a]), "psd")  # noqa: B009
+
+
+def test_the_psd_lane_claims_read_only_psds_and_the_vehicle(bank):
+    items = L.psd_lane_claims(ITEMS)
+    assert items, "no claim is evaluated in PSD lanes"
+    assert not PSD_LANES & LANES
+    assert all(m in METHODS for m in PSD_LANES)
+    res = L.evaluate_psd_lanes([S.ReadingContext(bank, PSD_READINGS[0])], items)
+    for cid, (*_, touched) in res.items():
+        assert set(touched) <= {"psd", "vehicle"}, (cid, touched)
+
+
+def test_psd_lanes_equal_one_reading_at_a_time_to_the_bit(bank):
+    # Oracle: each claim evaluated in its own fresh ReadingContext (the scan's path before the
+    # PSD lanes), which must agree to the bit; a block smaller than a vehicle's lanes.
+    items = L.psd_lane_claims(ITEMS)
+    contexts = [S.ReadingContext(bank, r) for r in PSD_READINGS]
+    assert len({id(c._vehicle) for c in contexts}) >= 3
+    lanes = L.evaluate_psd_lanes(contexts, items, block=5)
+    fresh = [S.ReadingContext(bank, r) for r in PSD_READINGS]
+    _assert_same(lanes, _one_by_one(bank, fresh, items))
+
+
+def test_side_wall_y_psd_lanes_equal_a_fresh_context_at_that_y(bank):
+    # Oracle: a new ReadingContext moved to y with set_side_wall_y (the y scan before lanes).
+    items = L.psd_lane_claims(ITEMS)
+    ys = [0.0, 0.37, 1.1, 1.69]
+    base = S.ReadingContext(bank, PSD_READINGS[-1])
+    lanes = L.evaluate_psd_lanes([base.at_side_wall_y(y) for y in ys], items)
+    plain = []
+    for y in ys:
+        ctx = S.ReadingContext(bank, PSD_READINGS[-1])
+        ctx.set_side_wall_y(y)
+        plain.append(_one_by_one(bank, [ctx], items)[0])
+    _assert_same(lanes, plain)
+
+
+def test_a_psd_lane_context_serves_one_vehicle_and_only_psds(bank):
+    a, b = (S.ReadingContext(bank, r) for r in PSD_READINGS[-2:])
+    with pytest.raises(ValueError, match="same vehicle"):
+        L.PsdLanes([a, b])
+    with pytest.raises(ValueError, match="at least one"):
+        L.PsdLanes([])
+    with pytest.raises(AttributeError, match="sweep"):
+        getattr(L.PsdLanes([a]), "sweep")  # noqa: B009
+    with pytest.raises(ValueError, match="quantity"):
+        L.PsdLanes([a]).psd("flexible", quantity="lateral")
