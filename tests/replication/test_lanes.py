@@ -209,3 +209,28 @@ def test_a_psd_lane_context_serves_one_vehicle_and_only_psds(bank):
         getattr(L.PsdLanes([a]), "sweep")  # noqa: B009
     with pytest.raises(ValueError, match="quantity"):
         L.PsdLanes([a]).psd("flexible", quantity="lateral")
+
+
+@pytest.mark.parametrize("n", [2, 3, 96, 341])
+def test_rank_correlation_of_many_rows_is_corrcoef_of_each_to_the_bit(n):
+    # Oracle: numpy's corrcoef of the two rank vectors, one row at a time (the measure before
+    # it took lanes). Exact: ranks are permutations of 0..n-1, so every sum is exact.
+    from railride.replication.measures import _rank_correlation
+
+    rng = np.random.default_rng(20)
+    x = rng.random(n)  # not sorted: the speeds need not be
+    y = rng.random((12, n))
+    y[1] = np.round(y[1], 1)  # ties
+    y[2, ::3] = np.nan
+    y[3], y[4] = x, -x  # +1 and -1, clipped
+    got = _rank_correlation(x, y)
+
+    def rank(v):
+        r = np.empty(v.size)
+        r[np.argsort(v, kind="stable")] = np.arange(v.size)
+        return r
+
+    for k in range(y.shape[0]):
+        want = float(np.corrcoef(rank(x), rank(y[k]))[0, 1])
+        assert got[k] == want, (n, k)
+        assert _rank_correlation(x, y[k]) == want

@@ -636,21 +636,39 @@ def m_flexible_over_rigid_9_15(ctx):
 
 
 def _rank(x):
-    order = np.argsort(x, kind="stable")
-    r = np.empty(x.size)
-    r[order] = np.arange(x.size)
+    """Ranks 0..n-1 along the last axis (ties in order of appearance), as floats."""
+    order = np.argsort(x, axis=-1, kind="stable")
+    r = np.empty(np.shape(x))
+    np.put_along_axis(r, order, np.broadcast_to(np.arange(r.shape[-1], dtype=float), r.shape), -1)
     return r
 
 
-def _rank_correlation(x, y) -> float:
-    return float(np.corrcoef(_rank(x), _rank(y))[0, 1])
+def _rank_correlation(x, y):
+    """Spearman's rank correlation of ``x`` (n,) with ``y`` (n,) or each row of ``y`` (lanes, n).
+
+    ``np.corrcoef(_rank(x), _rank(y))[0, 1]`` to the bit, for every row at once: both rank
+    vectors are permutations of 0..n-1, so their mean (n-1)/2 and the sums of products of
+    their deviations (multiples of 1/4 below 2^53) are exact in any order of summation, and
+    the rest is corrcoef's own sequence of operations (scale by 1/(n-1), divide by the two
+    standard deviations in turn, clip to [-1, 1]).
+    """
+    rx, ry = _rank(x), _rank(y)
+    n = rx.shape[-1]
+    if n < 2:  # corrcoef's degenerate cases (nan, with its warning)
+        return _per_lane(lambda row: float(np.corrcoef(rx, row)[0, 1]), ry)
+    mean = (n - 1) / 2.0
+    dx, dy = rx - mean, ry - mean
+    inv = np.true_divide(1, n - 1)
+    sd_x = np.sqrt(np.sum(dx * dx) * inv)
+    sd_y = np.sqrt(np.sum(dy * dy, axis=-1) * inv)
+    return _out(np.clip(np.sum(dx * dy, axis=-1) * inv / sd_x / sd_y, -1.0, 1.0))
 
 
 @_lanes
 def m_ratio_speed_rank_correlation(ctx):
     mean = np.mean([_ratio(ctx, "flexible", "rigid", p) for p in ctx.points], axis=0)
     v = ctx.speeds_m_s
-    return _per_lane(lambda row: _rank_correlation(v, row), mean)
+    return _rank_correlation(v, mean)
 
 
 @_lanes
@@ -661,7 +679,7 @@ def m_ratio_speed_rank_correlation_above_140(ctx):
     mean = np.mean([_ratio(ctx, "flexible", "rigid", p) for p in ctx.points], axis=0)
     mean = _speeds_in(mean, keep)
     v = ctx.speeds_m_s[keep]
-    return _per_lane(lambda row: _rank_correlation(v, row), mean)
+    return _rank_correlation(v, mean)
 
 
 @_lanes
@@ -670,7 +688,7 @@ def m_increase_speed_rank_correlation(ctx):
     # the third declared metric of faster_more_affected
     inc = np.mean([ctx.sweep("flexible")[p] - ctx.sweep("rigid")[p] for p in ctx.points], axis=0)
     v = ctx.speeds_m_s
-    return _per_lane(lambda row: _rank_correlation(v, row), inc)
+    return _rank_correlation(v, inc)
 
 
 @_lanes
