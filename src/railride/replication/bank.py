@@ -128,9 +128,11 @@ def component_integrals(
     q = np.asarray(weights, float) * np.asarray(grid.weights, float)[:, None]  # (Nf, Nk)
     n_sc = 2 * len(spectra)
     # One set of rows for every model and channel: G = sum_w (a + jb)(cos - j sin), so
-    # Re G = [a, b].[cos, sin] and Im G = [b, -a].[cos, sin]; rows of zero response are left out.
-    re_rows: list[np.ndarray] = []
-    im_rows: list[np.ndarray] = []
+    # Re G = [a, b].[cos, sin] and Im G = [b, -a].[cos, sin]; rows of zero response are left
+    # out, and a row equal to another to the bit (the roll of a car body without torsion is
+    # the same at every x; shared parts of two models) is computed once.
+    unique: dict[bytes, int] = {}
+    row_list: list[np.ndarray] = []
     slots: list[tuple[int, int, int]] = []
     rows_i: list[int] = []
     rows_j: list[int] = []
@@ -138,18 +140,25 @@ def component_integrals(
         for c, h in enumerate((wt.common, wt.diff)):
             scale = np.abs(h).max()
             active = [o for o in range(h.shape[1]) if np.abs(h[:, o]).max() > 1e-9 * scale]
-            first = sum(r.shape[1] for r in re_rows)
-            hh = h[:, active]  # (Nf, na, Nw)
-            re_rows.append(np.concatenate([hh.real, hh.imag], axis=2))
-            im_rows.append(np.concatenate([hh.imag, -hh.real], axis=2))
+            at = {}
+            for o in active:
+                ho = np.ascontiguousarray(h[:, o])  # (Nf, Nw)
+                at[o] = unique.setdefault(ho.tobytes(), len(unique))
+                if at[o] == len(row_list):
+                    row_list.append(ho)
             for k, (i, j) in enumerate(pairs):
-                if i in active and j in active:
+                if i in at and j in at:
                     slots.append((m, c, k))
-                    rows_i.append(first + active.index(i))
-                    rows_j.append(first + active.index(j))
-    n_rows = sum(r.shape[1] for r in re_rows)
+                    rows_i.append(at[i])
+                    rows_j.append(at[j])
+    n_rows = len(row_list)
+    if n_rows == 0:  # no response at all
+        return [np.zeros((speeds.size, 2, len(pairs), n_sc, q.shape[1])) for _ in wts]
+    hh = np.stack(row_list, axis=1)  # (Nf, n_rows, Nw)
+    re_rows = np.concatenate([hh.real, hh.imag], axis=2)
+    im_rows = np.concatenate([hh.imag, -hh.real], axis=2)
     # (Nf, 2 Nw, 2 n_rows): the real-part rows, then the imaginary-part rows
-    rows = np.ascontiguousarray(np.concatenate(re_rows + im_rows, axis=1).transpose(0, 2, 1))
+    rows = np.ascontiguousarray(np.concatenate([re_rows, im_rows], axis=1).transpose(0, 2, 1))
     ii, jj = np.array(rows_i, dtype=int), np.array(rows_j, dtype=int)
     res = np.empty((speeds.size, len(slots), n_sc, q.shape[1]))
     cross = np.flatnonzero(ii != jj)  # pairs of two rows (none for a left-right symmetric car)
