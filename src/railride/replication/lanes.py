@@ -203,8 +203,8 @@ class PsdLanes:
         return self._spectra(body, coherence, v_m_s, "vertical", f_hz)[point]
 
     def _spectra(self, body, coherence, v_m_s, quantity, f_hz):
-        # ReadingContext._spectra per element: the same products and sums, the lanes on a
-        # trailing axis (channel, frequency, lane), transposed at the end
+        # ReadingContext._spectra per element: the same products and sums, on arrays
+        # (lane, frequency); lanes at the same x share the response's slice
         from .scan import _Lazy
 
         bank = self.bank
@@ -212,43 +212,43 @@ class PsdLanes:
         f = bank.psd_grid(self._vehicle).f_hz if f_hz is None else np.asarray(f_hz, float)
         unit = bank.unit_psds(f, v_m_s)
         mixes: dict[bytes, np.ndarray] = {}
-        s0 = np.empty((f.size, len(self.lanes)))
+        s0 = np.empty((len(self.lanes), f.size))
         s1 = np.empty_like(s0)
         for k, c in enumerate(self.lanes):
             mix = c._mix(coherence)
             mk = mix.tobytes()
             if mk not in mixes:
                 mixes[mk] = unit @ mix.T  # (Nf, channel), as each lane computes it
-            s0[:, k], s1[:, k] = mixes[mk][:, 0], mixes[mk][:, 1]
-        if quantity == "vertical":
+            s0[k], s1[k] = mixes[mk][:, 0], mixes[mk][:, 1]
+
+        def mixed(quad):  # quad (channel, lane, Nf) or (channel, 1, Nf)
+            return quad[0] * s0 + quad[1] * s1
+
+        if quantity in ("vertical", "roll"):
             arrays = [c._point_arrays(body) for c in self.lanes]
             names = arrays[0][0]
             if any(a[0] != names for a in arrays):
                 raise ValueError("lanes: every context needs the same point names")
             xi = np.array([a[1] for a in arrays], dtype=int)  # (lane, point)
             y = np.array([a[2] for a in arrays])  # (lane, point)
-            p = ch["vertical"]  # (ch, Nf, x, 3)
+            p = ch[quantity]  # (ch, Nf, x, 3) or (ch, Nf, x)
 
             def one(j):
-                pj, yj = p[:, :, xi[:, j]], y[:, j]  # (ch, Nf, lane, 3), (lane,)
-                quad = pj[..., 0] + (2.0 * yj) * pj[..., 1] + (yj * yj) * pj[..., 2]
-                return np.ascontiguousarray((quad[0] * s0 + quad[1] * s1).T)
-
-        elif quantity == "roll":
-            arrays = [c._point_arrays(body) for c in self.lanes]
-            names = arrays[0][0]
-            xi = np.array([a[1] for a in arrays], dtype=int)
-
-            def one(j):
-                quad = ch["roll"][:, :, xi[:, j]]  # (ch, Nf, lane)
-                return np.ascontiguousarray((quad[0] * s0 + quad[1] * s1).T)
+                quad = np.empty((2, len(self.lanes), f.size))
+                for u in np.unique(xi[:, j]):
+                    ks = np.flatnonzero(xi[:, j] == u)
+                    if quantity == "roll":
+                        quad[:, ks] = p[:, None, :, u]
+                        continue
+                    pu, yu = p[:, None, :, u], y[ks, j][None, :, None]  # (ch, 1, Nf, 3)
+                    quad[:, ks] = pu[..., 0] + (2.0 * yu) * pu[..., 1] + (yu * yu) * pu[..., 2]
+                return mixed(quad)
 
         elif quantity == "modal":
             names = ch["modal_names"]
 
             def one(j):
-                quad = ch["modal"][:, :, j][..., None]  # (ch, Nf, 1)
-                return np.ascontiguousarray((quad[0] * s0 + quad[1] * s1).T)
+                return mixed(ch["modal"][:, None, :, j])
 
         else:
             raise ValueError(f"quantity = {quantity!r}: expected 'vertical', 'roll' or 'modal'")
