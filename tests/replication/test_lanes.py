@@ -234,3 +234,17 @@ def test_rank_correlation_of_many_rows_is_corrcoef_of_each_to_the_bit(n):
         want = float(np.corrcoef(rank(x), rank(y[k]))[0, 1])
         assert got[k] == want, (n, k)
         assert _rank_correlation(x, y[k]) == want
+
+
+def test_prefetched_sweep_coefficients_equal_each_context_s_own_to_the_bit():
+    # Oracle: ReadingContext.sweep_parts computing its coefficients alone, on a fresh bank.
+    readings = LANE_READINGS + [r.replace(amplitude="table1") for r in LANE_READINGS[:4]]
+    one = B.Bank.from_files(readings=readings)
+    many = B.Bank.from_files(readings=readings)
+    for body in ("flexible", "rigid_no_roll"):
+        S.ReadingContext.prefetch_sweep_parts([S.ReadingContext(many, r) for r in readings], body)
+        for r in readings:
+            a = S.ReadingContext(one, r).sweep_parts(body)
+            b = S.ReadingContext(many, r).sweep_parts(body)
+            assert a[0] == b[0] and a[3] == b[3]
+            assert np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2]), (body, r)

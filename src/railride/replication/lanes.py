@@ -111,6 +111,7 @@ class LaneContext:
             # lanes that share the coefficients (they differ in y only): one broadcast each,
             # the same operations per element as ReadingContext.sweep_array
             groups: dict[tuple, list[int]] = {}
+            type(self.lanes[0]).prefetch_sweep_parts(self.lanes, body)
             parts = [c.sweep_parts(body) for c in self.lanes]
             names = parts[0][0]
             for k, (nm, q, _, sqrt) in enumerate(parts):
@@ -118,14 +119,15 @@ class LaneContext:
                     raise ValueError("lanes: every context needs the same point names")
                 groups.setdefault((id(q), sqrt), []).append(k)
             q0 = parts[0][1]
-            stack = np.empty((len(parts), q0.shape[0], q0.shape[1], q0.shape[3]))
+            # (point, coherence model, lane, speed): each (point, model) a C-ordered block
+            stack = np.empty((q0.shape[1], q0.shape[3], len(parts), q0.shape[0]))
             for (_, sqrt), ks in groups.items():
                 q = parts[ks[0]][1]
                 y = np.stack([parts[k][2] for k in ks])[:, None, :, None]  # (lane, 1, point, 1)
                 ms = q[None, :, :, 0] + 2.0 * y * q[None, :, :, 1] + (y * y) * q[None, :, :, 2]
-                stack[ks] = np.sqrt(ms) if sqrt else ms
+                stack[:, :, ks] = (np.sqrt(ms) if sqrt else ms).transpose(2, 3, 0, 1)
             self._cache[key] = {
-                m: {n: np.ascontiguousarray(stack[:, :, j, i]) for j, n in enumerate(names)}
+                m: {n: stack[j, i] for j, n in enumerate(names)}
                 for i, m in enumerate(trk.COHERENCE_MODELS)
             }
         return self._cache[key][coherence]

@@ -250,19 +250,7 @@ class ReadingContext(ClaimContext):
         """
         src = "rigid" if body == "rigid_no_roll" else body
         names, xi, y = self._point_arrays(body)
-        # the y-free part, shared by every reading and side-wall y with the same model,
-        # speeds, points' x, weighting and spectrum scaling
-        qkey = (
-            "q",
-            id(self._vehicle),
-            src,
-            self._weight,
-            self._iv.tobytes(),
-            tuple(xi),
-            self._shape,
-            self._av,
-            self._ac,
-        )
+        qkey = self._qkey(src, xi)
         q = self.bank._cache.get(qkey)
         if q is None:
             comps = self.bank.sweeps(self._vehicle, src)
@@ -271,6 +259,55 @@ class ReadingContext(ClaimContext):
             q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
             self.bank._cache[qkey] = q
         return names, q, y, self._sqrt
+
+    def _qkey(self, src: str, xi: list[int]) -> tuple:
+        # the y-free part of sweep_parts, shared by every reading and side-wall y with the
+        # same model, speeds, points' x, weighting and spectrum scaling
+        iv = self._cache.get("iv") or self._cache.setdefault("iv", self._iv.tobytes())
+        return ("q", id(self._vehicle), src, self._weight, iv, tuple(xi), *self._spectrum_key)
+
+    @property
+    def _spectrum_key(self) -> tuple:
+        return (self._shape, self._av, self._ac)
+
+    @classmethod
+    def prefetch_sweep_parts(cls, contexts: Sequence[ReadingContext], body: str) -> None:
+        """Put :meth:`sweep_parts`'s y-free coefficients of many contexts into their bank,
+        one product per model, speeds and points' x for all their weightings and spectrum
+        scalings (instead of one per context); each the same numbers as the context's own.
+
+        Parameters
+        ----------
+        contexts : sequence of ReadingContext
+            Contexts of one bank.
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+        """
+        src = "rigid" if body == "rigid_no_roll" else body
+        groups: dict[tuple, dict[tuple, ReadingContext]] = {}
+        for c in contexts:
+            xi = c._point_arrays(body)[1]
+            qkey = c._qkey(src, xi)
+            if qkey not in c.bank._cache:
+                gkey = (id(c.bank), id(c._vehicle), qkey[4], qkey[5])
+                groups.setdefault(gkey, {}).setdefault(qkey, c)
+        for members in groups.values():
+            first = next(iter(members.values()))
+            bank, xi = first.bank, list(next(iter(members))[5])
+            weights = list(dict.fromkeys(c._weight for c in members.values()))
+            spectra = list(dict.fromkeys(c._spectrum_key for c in members.values()))
+            mixes = {}
+            for c in members.values():
+                mixes.setdefault(c._spectrum_key, c)
+            comps = bank.sweeps(first._vehicle, src)
+            c_all = comps[..., weights][first._iv][:, :, xi]  # (nv, ch, point, 3, sc, weight)
+            mix = np.stack(
+                [np.stack([mixes[sk]._mix(m) for m in trk.COHERENCE_MODELS]) for sk in spectra]
+            )  # (spectrum scaling, m, ch, sc)
+            q_all = np.tensordot(c_all, mix, axes=([1, 4], [2, 3]))  # (nv, point, 3, w, s, m)
+            for qkey, c in members.items():
+                w, sk = weights.index(c._weight), spectra.index(c._spectrum_key)
+                bank._cache[qkey] = np.ascontiguousarray(q_all[:, :, :, w, sk])
 
     def at_side_wall_y(self, y_m: float) -> ReadingContext:
         """A copy of this context with the side-wall points at ``|y| = y_m`` (its own caches).
