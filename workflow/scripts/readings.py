@@ -46,7 +46,7 @@ scan = S.scan(bank, claims, memo=memo, progress=progress.printer("readings scan"
 phases = {"level scan": time.process_time() - t0}
 t1 = time.process_time()
 scores = SE.scores(scan, weights)
-default, info = SE.choose_default(scan)
+default, info = SE.choose_default(scan, scores)
 k_default = all_readings().index(default) if default is not None else None
 noise = NZ.noise_table(scan, scores, k_default, weights, seed=sm.params.seed)
 phases["scores and noise"] = time.process_time() - t1
@@ -100,7 +100,7 @@ log.info(
     cpu,
     ", ".join(f"{k} {v:.1f} s" for k, v in phases.items()),
 )
-problems = S.check_against_table(scan, claims, classes)
+problems = S.check_against_table(scan, claims, classes, scores)
 if problems:
     raise RuntimeError(
         "the readings scan disagrees with the repository (update "
@@ -118,7 +118,7 @@ write_csv(joint, sm.output.y_joint)
 write_csv(pd.DataFrame(noise), sm.output.noise)
 write_text(SR.render_headline(summary), sm.output.headline)
 write_text(SR.render_scan_markdown(summary), sm.output.summary)
-matrix = S.scan_matrix(scan)
+matrix = S.scan_matrix(scan, scores)
 write_csv(matrix, sm.output.data)
 with matplotlib.rc_context(fname=sm.input.style):
     labels = pd.read_csv(sm.input.claim_labels, keep_default_na=False)

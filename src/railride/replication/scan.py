@@ -782,13 +782,14 @@ def y_scan(
     return pd.DataFrame(recs)[["y_m", "id", "role", "value", "pass", "error"]]
 
 
-def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
+def scan_matrix(scan_frame: pd.DataFrame, scores_frame: pd.DataFrame | None = None) -> pd.DataFrame:
     """The data of the scan figure: one row per (claim, reading) with the reading's rank by
     independent claims passed (:func:`scores`), whether it is in the identified set, its
     column in the figure (the identified set first in the rule's order, so column 1 is the
     default, then the other readings by rank) and the claim's position in the table:
-    ``id, role, claim_order, reading, rank, identified, column, pass``."""
-    sc = scores(scan_frame)
+    ``id, role, claim_order, reading, rank, identified, column, pass``; ``scores_frame``:
+    :func:`scores` of ``scan_frame`` if already computed."""
+    sc = scores(scan_frame) if scores_frame is None else scores_frame
     first = identified_set(sc)["reading"].tolist()
     rest = sc.loc[~sc["identified"], "reading"].tolist()  # already in rank order
     column = {r: k + 1 for k, r in enumerate(first + rest)}
@@ -801,14 +802,18 @@ def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def check_against_table(
-    scan_frame: pd.DataFrame, claims: pd.DataFrame, classes: pd.DataFrame | None = None
+    scan_frame: pd.DataFrame,
+    claims: pd.DataFrame,
+    classes: pd.DataFrame | None = None,
+    scores_frame: pd.DataFrame | None = None,
 ) -> list[str]:
     """Disagreements between the scan and what the repository states: the default reading
     (:data:`DEFAULT_READING`), the claims' ``verdict`` class (over the declared ranges when
     ``classes``, :func:`railride.replication.regions.classify`, is given; else over the levels)
-    and their ``expected`` outcome at the default reading. Empty when everything agrees."""
+    and their ``expected`` outcome at the default reading (``scores_frame``: :func:`scores`
+    of ``scan_frame`` if already computed). Empty when everything agrees."""
     problems = []
-    chosen, info = choose_default(scan_frame)
+    chosen, info = choose_default(scan_frame, scores_frame)
     if chosen is None:
         problems.append(
             f"the identified set is empty: no reading of {info['readings']} reproduces every "

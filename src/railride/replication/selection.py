@@ -174,13 +174,17 @@ def identified_set(scores_frame: pd.DataFrame) -> pd.DataFrame:
     ).reset_index(drop=True)
 
 
-def choose_default(scan_frame: pd.DataFrame) -> tuple[Reading | None, dict]:
+def choose_default(
+    scan_frame: pd.DataFrame, scores_frame: pd.DataFrame | None = None
+) -> tuple[Reading | None, dict]:
     """The default reading by the identification-first rule (module docstring).
 
     Parameters
     ----------
     scan_frame : DataFrame
         A :func:`railride.replication.scan.scan`.
+    scores_frame : DataFrame, optional
+        :func:`scores` of ``scan_frame`` if already computed (with or without weights).
 
     Returns
     -------
@@ -189,7 +193,7 @@ def choose_default(scan_frame: pd.DataFrame) -> tuple[Reading | None, dict]:
         set's size), ``tied_after_departures`` (readings of the set with the default's
         departures), ``readings`` (all), ``independent`` (the default's score, or None).
     """
-    sc = scores(scan_frame)
+    sc = scores(scan_frame) if scores_frame is None else scores_frame
     ids = identified_set(sc)
     info: dict[str, int | None] = {
         "identified": len(ids),
