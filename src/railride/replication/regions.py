@@ -113,12 +113,20 @@ def joint_y_scan(
             & scan_frame["speed_step_m_s"].isin(steps)
             & scan_frame["y_side_m"].astype(float).isin(ys)
         ]
-        for rec in part.to_dict("records"):
-            cid = rec["id"]
-            key = (cid, float(rec["y_side_m"])) + tuple(
-                rec[f] for f in deps[cid] if f != "y_side_m"
+        levels = {f: part[f].tolist() for f in FACTORS}
+        # per claim, the factors of its key besides y
+        at = {cid: [f for f in deps[cid] if f != "y_side_m"] for cid in set(part["id"])}
+        for k, (cid, y, value, ok, err) in enumerate(
+            zip(
+                part["id"].tolist(),
+                levels["y_side_m"],
+                part["value"].tolist(),
+                part["pass"].tolist(),
+                part["error"].tolist(),
             )
-            cache[key] = (rec["value"], bool(rec["pass"]), float(rec["error"]))
+        ):
+            key = (cid, float(y)) + tuple(levels[f][k] for f in at[cid])
+            cache[key] = (value, bool(ok), float(err))
     # the claims that read only sweeps: every (combination, y) not taken from the level scan
     # at once, per speed grid (evaluate_lanes); those that read only PSDs once per distinct
     # key, at once (evaluate_psd_lanes); the others one combination and y at a time
