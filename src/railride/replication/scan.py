@@ -553,22 +553,21 @@ def scan(
     cols: dict[str, list] = {
         k: [] for k in [*FACTORS, "reading", "id", "role", "value", "pass", "error"]
     }
+    roles = [role[cid] for cid in order]
+    n = len(order)
     for k, (r, ctx) in enumerate(zip(readings, contexts)):
-        rows = {row["id"]: row for row in evaluate_reading(bank, r, rest, memo, ctx)}
-        for cid in order:
-            if cid in lanes:
-                value, ok, err = lanes[cid][k]
-            else:
-                row = rows[cid]
-                value, ok, err = row["value"], row["pass"], row["error"]
-            for f, lv in zip(FACTORS, r):
-                cols[f].append(lv)
-            cols["reading"].append(k)
-            cols["id"].append(cid)
-            cols["role"].append(role[cid])
-            cols["value"].append(value)
-            cols["pass"].append(ok)
-            cols["error"].append(err)
+        rows = {
+            row["id"]: (row["value"], row["pass"], row["error"])
+            for row in evaluate_reading(bank, r, rest, memo, ctx)
+        }
+        got = [lanes[cid][k] if cid in lanes else rows[cid] for cid in order]
+        for f, lv in zip(FACTORS, r):
+            cols[f].extend([lv] * n)
+        cols["reading"].extend([k] * n)
+        cols["id"].extend(order)
+        cols["role"].extend(roles)
+        for j, c in enumerate(("value", "pass", "error")):
+            cols[c].extend([g[j] for g in got])
         if progress is not None:
             progress(k + 1, len(readings))
     return pd.DataFrame(cols)
