@@ -224,7 +224,9 @@ class PsdLanes:
             s0[k], s1[k] = mixes[mk][:, 0], mixes[mk][:, 1]
 
         def mixed(quad):  # quad (channel, lane, Nf) or (channel, 1, Nf)
-            return quad[0] * s0 + quad[1] * s1
+            out = quad[0] * s0
+            out += quad[1] * s1  # a + b, as the one reading's sum
+            return out
 
         if quantity in ("vertical", "roll"):
             arrays = [c._point_arrays(body) for c in self.lanes]
@@ -235,15 +237,30 @@ class PsdLanes:
             y = np.array([a[2] for a in arrays])  # (lane, point)
             p = ch[quantity]  # (ch, Nf, x, 3) or (ch, Nf, x)
 
+            def quadratic(u, yu):
+                # (p0 + 2y p1) + y^2 p2 in the one reading's order, with fewer temporaries
+                pu = p[:, None, :, u]  # (ch, 1, Nf, 3); yu (1, lane, 1)
+                q = np.multiply(2.0 * yu, pu[..., 1])
+                q += pu[..., 0]
+                q += np.multiply(yu * yu, pu[..., 2])
+                return q
+
             def one(j):
+                xs = np.unique(xi[:, j])
+                if xs.size == 1:  # every lane at one x (the y scans)
+                    u = xs[0]
+                    return mixed(
+                        p[:, None, :, u]
+                        if quantity == "roll"
+                        else quadratic(u, y[None, :, j, None])
+                    )
                 quad = np.empty((2, len(self.lanes), f.size))
-                for u in np.unique(xi[:, j]):
+                for u in xs:
                     ks = np.flatnonzero(xi[:, j] == u)
                     if quantity == "roll":
                         quad[:, ks] = p[:, None, :, u]
-                        continue
-                    pu, yu = p[:, None, :, u], y[ks, j][None, :, None]  # (ch, 1, Nf, 3)
-                    quad[:, ks] = pu[..., 0] + (2.0 * yu) * pu[..., 1] + (yu * yu) * pu[..., 2]
+                    else:
+                        quad[:, ks] = quadratic(u, y[ks, j][None, :, None])
                 return mixed(quad)
 
         elif quantity == "modal":
