@@ -27,6 +27,7 @@ write through this module.
 from __future__ import annotations
 
 import errno
+import math
 import os
 import re
 import secrets
@@ -342,6 +343,49 @@ def write_atomic(path: str | os.PathLike, fill: Callable[[str], None]) -> Path:
 CSV_BLOCK_ROWS = 100_000
 
 
+#: Characters that make the csv module quote a field (QUOTE_MINIMAL, ``\n`` line ends).
+_CSV_SPECIAL = re.compile(r'[,"\r\n]')
+
+
+def _csv_columns(frame: pd.DataFrame, float_format) -> list[list[str]] | None:
+    """The fields of ``frame`` as ``to_csv(index=False, float_format=...)`` writes them, one
+    list of str per column, or None where that is not certain (then :func:`write_csv` calls
+    ``to_csv``): only bool, int64, float64 (``float_format % x``, NaN empty) and text columns
+    (missing values empty), at least two columns and one row, and no field or column name
+    that the csv module would quote (a comma, a double quote or a line break)."""
+    import numpy as np  # imported already: the frame is a pandas one
+    import pandas as pd
+
+    if not isinstance(float_format, str) or frame.shape[1] < 2 or frame.shape[0] == 0:
+        return None
+    names = [str(c) for c in frame.columns]
+    if not all(isinstance(c, str) for c in frame.columns) or _CSV_SPECIAL.search("".join(names)):
+        return None
+    fmt, isnan = float_format.__mod__, math.isnan
+    out = []
+    for k in range(frame.shape[1]):
+        col = frame.iloc[:, k]
+        dt = col.dtype
+        if dt == np.float64:
+            out.append(["" if isnan(x) else fmt(x) for x in col.tolist()])
+        elif dt == np.bool_:
+            out.append(["True" if x else "False" for x in col.tolist()])
+        elif dt == np.int64:
+            out.append([str(x) for x in col.tolist()])
+        elif dt == object or isinstance(dt, pd.StringDtype):
+            strs, miss = col.tolist(), col.isna().to_numpy()
+            if miss.any():
+                strs = ["" if m else v for v, m in zip(strs, miss.tolist())]
+            if dt == object and not all(isinstance(v, str) for v in strs):
+                return None
+            if _CSV_SPECIAL.search("".join(strs)):
+                return None
+            out.append(strs)
+        else:
+            return None
+    return out
+
+
 def write_csv(
     frame: pd.DataFrame,
     path: str | os.PathLike,
@@ -368,9 +412,19 @@ def write_csv(
         The file written.
     """
 
+    text = _csv_columns(frame, float_format)
+
     def fill(tmp: str) -> None:
         with open(tmp, "w", newline="") as handle:
             n = len(frame)
+            if text is not None:  # the same bytes as to_csv, ~3 times faster
+                handle.write(",".join(str(c) for c in frame.columns) + "\n")
+                for k0 in range(0, n, CSV_BLOCK_ROWS):
+                    rows = zip(*(col[k0 : k0 + CSV_BLOCK_ROWS] for col in text))
+                    handle.write("".join([",".join(r) + "\n" for r in rows]))
+                    if progress is not None:
+                        progress(min(k0 + CSV_BLOCK_ROWS, n), n)
+                return
             for k0 in range(0, max(n, 1), CSV_BLOCK_ROWS):
                 frame.iloc[k0 : k0 + CSV_BLOCK_ROWS].to_csv(
                     handle,
