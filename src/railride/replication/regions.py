@@ -169,12 +169,14 @@ def joint_y_scan(
                 lane_fmt, lane_ok, lane_err, _ = res[key[0]]
                 cache[key] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
+    item_ids = [it[0] for it in items]
     for r in combos:
         levels = r.as_dict()
         suffix = {it[0]: tuple(levels[f] for f in deps[it[0]] if f != "y_side_m") for it in items}
         other_levels = [(cols[f], levels[f]) for f in others]
         for y in y_values_m:
             ctx: ReadingContext | None = None  # one context per combination and y
+            got = []
             for cid, fn, ref, op, tol in items:
                 key = (cid, float(y)) + suffix[cid]
                 if key not in cache:
@@ -184,14 +186,13 @@ def joint_y_scan(
                     value = fn(ctx)
                     ok, err = judge(value, ref, op, tol)
                     cache[key] = (_fmt(value), ok, err)
-                v, ok, err = cache[key]
-                for col, level in other_levels:
-                    col.append(level)
-                cols["y_m"].append(float(y))
-                cols["id"].append(cid)
-                cols["value"].append(v)
-                cols["pass"].append(ok)
-                cols["error"].append(err)
+                got.append(cache[key])
+            for col, level in other_levels:
+                col.extend([level] * len(items))
+            cols["y_m"].extend([float(y)] * len(items))
+            cols["id"].extend(item_ids)
+            for j, c in enumerate(("value", "pass", "error")):
+                cols[c].extend([g[j] for g in got])
     return pd.DataFrame(cols)
 
 
