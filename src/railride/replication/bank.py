@@ -262,6 +262,7 @@ class Bank:
         )
         self._readings = list(readings) if readings is not None else None
         self._cache: dict = {}
+        self._x_index: dict[float, int] = {}
         self._models: dict[bytes, object] = {}
         self.counts = {"models": 0, "frequency_responses": 0, "sweep_evaluations": 0}
 
@@ -482,10 +483,14 @@ class Bank:
         ValueError
             If ``x_m`` is not one of the bank's positions (to 1e-9 m).
         """
+        got = self._x_index.get(x_m)
+        if got is not None:
+            return got
         d = np.abs(np.asarray(self.xs) - x_m)
         i = int(np.argmin(d))
         if d[i] > 1e-9:
             raise ValueError(f"x_m = {x_m!r}: not among the bank's positions {self.xs}")
+        self._x_index[x_m] = i
         return i
 
     # ------------------------------------------------------------ spectra

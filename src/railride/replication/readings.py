@@ -36,6 +36,7 @@ not enter it.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Iterable
@@ -352,7 +353,12 @@ def all_readings() -> list[Reading]:
     -------
     list of Reading
     """
-    return [Reading(vals) for vals in itertools.product(*FACTORS.values())]
+    return list(_all_readings())
+
+
+@functools.cache
+def _all_readings() -> tuple[Reading, ...]:
+    return tuple(Reading(vals) for vals in itertools.product(*FACTORS.values()))
 
 
 # ---------------------------------------------------------------------------- what a reading means

@@ -137,17 +137,19 @@ def joint_y_scan(
     psd_todo: list[tuple[ReadingContext, list[tuple]]] = []
     pending: set[tuple] = set()  # PSD keys shared by combinations: each computed once
 
-    def keys_of(ids, y, levels):
-        return [
-            (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m") for cid in ids
-        ]
-
     for r in combos:
         levels = r.as_dict()
+        suffix = {
+            cid: tuple(levels[f] for f in deps[cid] if f != "y_side_m")
+            for cid in lane_ids + psd_ids
+        }
         for y in y_values_m:
-            keys = [k for k in keys_of(lane_ids, y, levels) if k not in cache]
+            fy = float(y)
+            keys = [k for k in ((c, fy) + suffix[c] for c in lane_ids) if k not in cache]
             psd_keys = [
-                k for k in keys_of(psd_ids, y, levels) if k not in cache and k not in pending
+                k
+                for k in ((c, fy) + suffix[c] for c in psd_ids)
+                if k not in cache and k not in pending
             ]
             pending.update(psd_keys)
             if keys or psd_keys:
@@ -325,7 +327,7 @@ def classify(
                     # a factor the y grid did not cover at every level says nothing
                     if f == "y_side_m" or (len(passing) and jpart[f].nunique() < len(names)):
                         continue
-                    got = set(passing[f]) | set(lv_pass[f])
+                    got = set(passing[f].unique()) | set(lv_pass[f].unique())
                     if len(got) < len(names):
                         need.append(f"{f} in {{{', '.join(x for x in names if x in got)}}}")
                 necessary = "; ".join(need)

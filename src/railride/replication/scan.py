@@ -677,7 +677,7 @@ def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
             passing = part[ok]
             need = {}
             for f, names in FACTORS.items():
-                levels = sorted(set(passing[f]), key=names.index)
+                levels = sorted(set(passing[f].unique()), key=names.index)
                 if len(levels) < part[f].nunique():  # levels the scan has, not all declared
                     need[f] = levels
             necessary = "; ".join(f"{f} in {{{', '.join(v)}}}" for f, v in need.items())
