@@ -162,10 +162,14 @@ def component_integrals(
     ii, jj = np.array(rows_i, dtype=int), np.array(rows_j, dtype=int)
     res = np.empty((speeds.size, len(slots), n_sc, q.shape[1]))
     cross = np.flatnonzero(ii != jj)  # pairs of two rows (none for a left-right symmetric car)
+    ci, cj = ii[cross], jj[cross]
     # one set of work arrays for every full block (the last, shorter one allocates its own):
-    # the block's arrays are ~100 MB, and allocating them afresh per block cost page faults
-    g_buf = np.empty((f.size, block, 2 * n_rows))
-    sq_buf, tmp_buf = np.empty((f.size, block, n_rows)), np.empty((f.size, block, n_rows))
+    # the squares of a block are ~20 MB; the responses G are made a slab of frequencies at a
+    # time (a few MB, in cache) and squared at once, instead of written out whole and read back
+    slab = 128
+    g_buf = np.empty((slab, block, 2 * n_rows))
+    t_buf = np.empty((slab, block, n_rows))
+    sq_full = np.empty((f.size, block, n_rows))
     for start in range(0, speeds.size, block):
         v = speeds[start : start + block]
         theta = w[:, None, None] * (tau0[None, None, :] / v[None, :, None])  # (Nf, nv, Nw)
@@ -177,12 +181,16 @@ def component_integrals(
         rhs = (s[..., :, None] * q[None, :, None, :]).reshape(
             v.size, f.size, -1
         )  # (nv, Nf, n_sc Nk)
-        full = v.size == block
-        g = np.matmul(cs, rows, out=g_buf if full else None)  # (Nf, nv, 2 n_rows)
-        gr, gi = g[..., :n_rows], g[..., n_rows:]
-        sq = np.multiply(gr, gr, out=sq_buf if full else None)  # |G|^2 of every row
-        sq += np.multiply(gi, gi, out=tmp_buf if full else None)
-        two = gr[..., ii[cross]] * gr[..., jj[cross]] + gi[..., ii[cross]] * gi[..., jj[cross]]
+        sq = sq_full[:, : v.size]  # |G|^2 of every row, (Nf, nv, n_rows)
+        two = np.empty((f.size, v.size, cross.size))
+        for f0 in range(0, f.size, slab):
+            f1 = min(f0 + slab, f.size)
+            g = np.matmul(cs[f0:f1], rows[f0:f1], out=g_buf[: f1 - f0, : v.size])
+            gr, gi = g[..., :n_rows], g[..., n_rows:]
+            np.multiply(gr, gr, out=sq[f0:f1])
+            sq[f0:f1] += np.multiply(gi, gi, out=t_buf[: f1 - f0, : v.size])
+            if cross.size:
+                two[f0:f1] = gr[..., ci] * gr[..., cj] + gi[..., ci] * gi[..., cj]
         for k in range(v.size):
             diag = (sq[:, k, :].T @ rhs[k]).reshape(n_rows, n_sc, -1)
             res[start + k] = diag[ii]
