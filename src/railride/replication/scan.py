@@ -128,7 +128,10 @@ class ReadingContext(ClaimContext):
         self.bank = bank
         self.reading = reading
         self._vehicle = bank.reading_vehicle(reading)
-        self._points = reading_points(bank.points, bank.vehicle.L, reading)
+        key = ("reading_points", reading.direction, reading.y_side_m)
+        if key not in bank._cache:  # one object per distinct set of points
+            bank._cache[key] = reading_points(bank.points, bank.vehicle.L, reading)
+        self._points = bank._cache[key]
         self._spectrum = reading_spectrum(reading)
         step = float(reading.value("speed_step_m_s"))
         wanted = _speeds(step) if speeds_m_s is None else np.asarray(speeds_m_s, float)
@@ -155,7 +158,7 @@ class ReadingContext(ClaimContext):
     def points(self) -> dict[str, FloorPoint]:
         """The reading's floor points (side-wall y, mirrored if trailing)."""
         self.touched.add("points")
-        return self._points
+        return dict(self._points)  # the dict is shared with other contexts: a copy
 
     def set_side_wall_y(self, y_m: float) -> None:
         """Put the side-wall points at ``|y| = y_m`` instead of the reading's level.
@@ -166,11 +169,16 @@ class ReadingContext(ClaimContext):
             Lateral position of the side-wall points, m (the sign of each point kept).
         """
         y_m = check_number("y_m", y_m, 0.0, self._vehicle.width / 2, "m")
+        # one object for every context of the bank whose points and y are these
+        r = self.reading
+        key = ("points_at_y", r.direction, r.y_side_m, self._y_override, float(y_m))
+        if key not in self.bank._cache:
+            self.bank._cache[key] = {
+                k: replace(p, y_m=math.copysign(float(y_m), p.y_m)) if p.y_m != 0 else p
+                for k, p in self._points.items()
+            }
+        self._points = self.bank._cache[key]
         self._y_override = y_m
-        self._points = {
-            k: replace(p, y_m=math.copysign(float(y_m), p.y_m)) if p.y_m != 0 else p
-            for k, p in self._points.items()
-        }
         self._cache.clear()
 
     @property
