@@ -124,8 +124,13 @@ class LaneContext:
             for (_, sqrt), ks in groups.items():
                 q = parts[ks[0]][1]
                 y = np.stack([parts[k][2] for k in ks])[:, None, :, None]  # (lane, 1, point, 1)
-                ms = q[None, :, :, 0] + 2.0 * y * q[None, :, :, 1] + (y * y) * q[None, :, :, 2]
-                stack[:, :, ks] = (np.sqrt(ms) if sqrt else ms).transpose(2, 3, 0, 1)
+                # (q0 + 2y q1) + y^2 q2, in ReadingContext.sweep_array's order, in place
+                ms = np.multiply(2.0 * y, q[None, :, :, 1])
+                ms += q[None, :, :, 0]
+                ms += np.multiply(y * y, q[None, :, :, 2])
+                if sqrt:
+                    np.sqrt(ms, out=ms)
+                stack[:, :, ks] = ms.transpose(2, 3, 0, 1)
             self._cache[key] = {
                 m: {n: stack[j, i] for j, n in enumerate(names)}
                 for i, m in enumerate(trk.COHERENCE_MODELS)
