@@ -449,13 +449,14 @@ def _thresholds(s: ScanSummary) -> list[str]:
     if conv.empty or at.empty:
         return []
     ident = set(s.scores.loc[s.scores["identified"], "reading"])
+    in_set = s.scan[s.scan["reading"].isin(ident) & s.scan["id"].isin(set(conv["id"]))]
+    values = in_set.groupby("id", sort=False)["value"].agg(list).to_dict()  # the scan's order
     rows = []
     for _, r in conv.iterrows():
         cid = r["id"]
         vals = [float(x) for x in str(at.at[cid, "value"]).split(";")]
         ref = paper_values(r["paper_value"])
-        part = s.scan[(s.scan["id"] == cid) & s.scan["reading"].isin(ident)]
-        flips = [_flip([float(x) for x in str(v).split(";")], r["op"]) for v in part["value"]]
+        flips = [_flip([float(x) for x in str(v).split(";")], r["op"]) for v in values.get(cid, [])]
         tol = float(r["tolerance"])
         eff = [x - tol if r["op"] == "ge" else x + tol for x in ref]
         rows.append(
