@@ -132,14 +132,23 @@ class ReadingContext(ClaimContext):
         if key not in bank._cache:  # one object per distinct set of points
             bank._cache[key] = reading_points(bank.points, bank.vehicle.L, reading)
         self._points = bank._cache[key]
-        self._spectrum = reading_spectrum(reading)
-        step = float(reading.value("speed_step_m_s"))
-        wanted = _speeds(step) if speeds_m_s is None else np.asarray(speeds_m_s, float)
-        iv = np.clip(np.searchsorted(bank.speeds_m_s, wanted), 0, bank.speeds_m_s.size - 1)
-        if not np.allclose(bank.speeds_m_s[iv], wanted, rtol=0, atol=1e-9):
-            raise ValueError("speeds_m_s: every speed must be one of the bank's speeds")
-        self._iv = iv
-        self._speeds = bank.speeds_m_s[iv]
+        key = ("reading_spectrum", reading.amplitude, reading.cross_level)
+        if key not in bank._cache:
+            bank._cache[key] = reading_spectrum(reading)
+        self._spectrum = bank._cache[key]
+        key = ("reading_speeds", reading.speed_step_m_s)
+        if speeds_m_s is not None or key not in bank._cache:
+            step = float(reading.value("speed_step_m_s"))
+            wanted = _speeds(step) if speeds_m_s is None else np.asarray(speeds_m_s, float)
+            iv = np.clip(np.searchsorted(bank.speeds_m_s, wanted), 0, bank.speeds_m_s.size - 1)
+            if not np.allclose(bank.speeds_m_s[iv], wanted, rtol=0, atol=1e-9):
+                raise ValueError("speeds_m_s: every speed must be one of the bank's speeds")
+            if speeds_m_s is not None:
+                self._iv, self._speeds = iv, bank.speeds_m_s[iv]
+            else:  # one pair of arrays per speed step (never written to)
+                bank._cache[key] = (iv, bank.speeds_m_s[iv])
+        if speeds_m_s is None:
+            self._iv, self._speeds = bank._cache[key]
         self._shape, self._av, self._ac = _amplitudes(reading)
         name, variant, band, transform = reading.value("ride_index")
         self._weight = bank.weight_specs.index((name, variant, band))
