@@ -252,13 +252,17 @@ class PsdLanes:
 
             def one(j):
                 xs = np.unique(xi[:, j])
-                if xs.size == 1:  # every lane at one x (the y scans)
+                if xs.size == 1:  # every lane at one x (the y scans, one vehicle's readings)
                     u = xs[0]
-                    return mixed(
-                        p[:, None, :, u]
-                        if quantity == "roll"
-                        else quadratic(u, y[None, :, j, None])
+                    if quantity == "roll":
+                        return mixed(p[:, None, :, u])
+                    # lanes at the same y (to the bit) share the quadratic; only the mix differs
+                    bits, first, inv = np.unique(
+                        y[:, j].view(np.int64), return_index=True, return_inverse=True
                     )
+                    if bits.size == len(self.lanes):
+                        return mixed(quadratic(u, y[None, :, j, None]))
+                    return mixed(quadratic(u, y[first, j][None, :, None])[:, inv.ravel()])
                 quad = np.empty((2, len(self.lanes), f.size))
                 for u in xs:
                     ks = np.flatnonzero(xi[:, j] == u)
