@@ -242,7 +242,7 @@ def test_prefetched_sweep_coefficients_equal_each_context_s_own_to_the_bit():
     one = B.Bank.from_files(readings=readings)
     many = B.Bank.from_files(readings=readings)
     for body in ("flexible", "rigid_no_roll"):
-        S.ReadingContext.prefetch_sweep_parts([S.ReadingContext(many, r) for r in readings], body)
+        L.prefetch_sweep_parts([S.ReadingContext(many, r) for r in readings], body)
         for r in readings:
             a = S.ReadingContext(one, r).sweep_parts(body)
             b = S.ReadingContext(many, r).sweep_parts(body)

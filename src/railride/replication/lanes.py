@@ -23,6 +23,7 @@ from ..parameters import FloorPoint
 from .claims import judge_lanes
 from .context import V_PSD
 from .measures import LANES, PSD_LANES
+from .readings import FACTORS
 
 if TYPE_CHECKING:
     from .scan import ReadingContext
@@ -33,7 +34,9 @@ __all__ = [
     "evaluate_lanes",
     "evaluate_psd_lanes",
     "lane_claims",
+    "prefetch_sweep_parts",
     "psd_lane_claims",
+    "psd_lanes_at_levels",
 ]
 
 
@@ -111,7 +114,7 @@ class LaneContext:
             # lanes that share the coefficients (they differ in y only): one broadcast each,
             # the same operations per element as ReadingContext.sweep_array
             groups: dict[tuple, list[int]] = {}
-            type(self.lanes[0]).prefetch_sweep_parts(self.lanes, body)
+            prefetch_sweep_parts(self.lanes, body)
             parts = [c.sweep_parts(body) for c in self.lanes]
             names = parts[0][0]
             for k, (nm, q, _, sqrt) in enumerate(parts):
@@ -405,3 +408,88 @@ def evaluate_lanes(
         cid: (fmt, np.concatenate(oks), np.concatenate(errs), tuple(sorted(t)))
         for cid, (fmt, oks, errs, t) in out.items()
     }
+
+
+def prefetch_sweep_parts(contexts: Sequence[ReadingContext], body: str) -> None:
+    """Put :meth:`ReadingContext.sweep_parts`'s y-free coefficients of many contexts into their bank,
+    one product per model, speeds and points' x for all their weightings and spectrum
+    scalings (instead of one per context); each the same numbers as the context's own.
+
+    Parameters
+    ----------
+    contexts : sequence of ReadingContext
+        Contexts of one bank.
+    body : str
+        Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+    """
+    src = "rigid" if body == "rigid_no_roll" else body
+    groups: dict[tuple, dict[tuple, ReadingContext]] = {}
+    for c in contexts:
+        xi = c._point_arrays(body)[1]
+        qkey = c._qkey(src, xi)
+        if qkey not in c.bank._cache:
+            gkey = (id(c.bank), id(c._vehicle), qkey[4], qkey[5])
+            groups.setdefault(gkey, {}).setdefault(qkey, c)
+    for members in groups.values():
+        first = next(iter(members.values()))
+        bank, xi = first.bank, list(next(iter(members))[5])
+        weights = list(dict.fromkeys(c._weight for c in members.values()))
+        spectra = list(dict.fromkeys(c._spectrum_key for c in members.values()))
+        mixes = {}
+        for c in members.values():
+            mixes.setdefault(c._spectrum_key, c)
+        comps = bank.sweeps(first._vehicle, src)
+        c_all = comps[..., weights][first._iv][:, :, xi]  # (nv, ch, point, 3, sc, weight)
+        mix = np.stack(
+            [np.stack([mixes[sk]._mix(m) for m in trk.COHERENCE_MODELS]) for sk in spectra]
+        )  # (spectrum scaling, m, ch, sc)
+        q_all = np.tensordot(c_all, mix, axes=([1, 4], [2, 3]))  # (nv, point, 3, w, s, m)
+        for qkey, c in members.items():
+            w, sk = weights.index(c._weight), spectra.index(c._spectrum_key)
+            bank._cache[qkey] = np.ascontiguousarray(q_all[:, :, :, w, sk])
+
+
+def psd_lanes_at_levels(readings, contexts, items, memo, lanes, depends) -> None:
+    """The claims of PSD_LANES in every reading of the level scan.
+
+    Once per combination of the levels of the factors a PSD, the vehicle or the points depend
+    on (``depends``: part -> factors, as :mod:`railride.replication.scan` declares them), in
+    lanes (:func:`evaluate_psd_lanes`); the values go into ``lanes`` (claim id -> reading
+    position -> (value, pass, error)) and each claim's factors into ``memo.deps``.
+
+    Raises
+    ------
+    RuntimeError
+        If a claim reads more than those parts, or other factors than before (the memo that
+        shares its value between readings would then be wrong: an internal check).
+    """
+    psd_items = psd_lane_claims(items)
+    if not psd_items:
+        return
+    psd_factors = tuple(
+        f for f in FACTORS if any(f in depends[t] for t in ("psd", "vehicle", "points"))
+    )
+    pos = [list(FACTORS).index(f) for f in psd_factors]
+    first: dict[tuple, int] = {}
+    rep = []  # per reading: its representative's position among the evaluated contexts
+    for r in readings:
+        rep.append(first.setdefault(tuple(r[i] for i in pos), len(first)))
+    reps = [contexts[k] for k in _firsts(rep)]  # the j-th is the first reading of key j
+    res = evaluate_psd_lanes(reps, psd_items)
+    for cid, (fmt, ok, err, touched) in res.items():
+        deps = tuple(f for f in FACTORS if any(f in depends[t] for t in touched))
+        if not set(deps) <= set(psd_factors):
+            raise RuntimeError(f"claim {cid}: depends on {deps}, more than {psd_factors}")
+        if memo.deps.setdefault(cid, deps) != deps:
+            raise RuntimeError(f"claim {cid}: depends on {deps}, before on {memo.deps[cid]}")
+        lanes[cid] = {k: (fmt[j], bool(ok[j]), float(err[j])) for k, j in enumerate(rep)}
+        memo.evaluations += len(reps)
+        memo.hits += len(readings) - len(reps)
+
+
+def _firsts(rep: list[int]) -> list[int]:
+    """The position of the first reading of each representative, in order."""
+    seen: dict[int, int] = {}
+    for k, j in enumerate(rep):
+        seen.setdefault(j, k)
+    return list(seen.values())

@@ -42,7 +42,9 @@ from .lanes import (  # noqa: F401
     evaluate_lanes,
     evaluate_psd_lanes,
     lane_claims,
+    prefetch_sweep_parts,
     psd_lane_claims,
+    psd_lanes_at_levels,
 )
 from .measures import METHODS
 from .readings import (
@@ -287,45 +289,6 @@ class ReadingContext(ClaimContext):
     def _spectrum_key(self) -> tuple:
         return (self._shape, self._av, self._ac)
 
-    @classmethod
-    def prefetch_sweep_parts(cls, contexts: Sequence[ReadingContext], body: str) -> None:
-        """Put :meth:`sweep_parts`'s y-free coefficients of many contexts into their bank,
-        one product per model, speeds and points' x for all their weightings and spectrum
-        scalings (instead of one per context); each the same numbers as the context's own.
-
-        Parameters
-        ----------
-        contexts : sequence of ReadingContext
-            Contexts of one bank.
-        body : str
-            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
-        """
-        src = "rigid" if body == "rigid_no_roll" else body
-        groups: dict[tuple, dict[tuple, ReadingContext]] = {}
-        for c in contexts:
-            xi = c._point_arrays(body)[1]
-            qkey = c._qkey(src, xi)
-            if qkey not in c.bank._cache:
-                gkey = (id(c.bank), id(c._vehicle), qkey[4], qkey[5])
-                groups.setdefault(gkey, {}).setdefault(qkey, c)
-        for members in groups.values():
-            first = next(iter(members.values()))
-            bank, xi = first.bank, list(next(iter(members))[5])
-            weights = list(dict.fromkeys(c._weight for c in members.values()))
-            spectra = list(dict.fromkeys(c._spectrum_key for c in members.values()))
-            mixes = {}
-            for c in members.values():
-                mixes.setdefault(c._spectrum_key, c)
-            comps = bank.sweeps(first._vehicle, src)
-            c_all = comps[..., weights][first._iv][:, :, xi]  # (nv, ch, point, 3, sc, weight)
-            mix = np.stack(
-                [np.stack([mixes[sk]._mix(m) for m in trk.COHERENCE_MODELS]) for sk in spectra]
-            )  # (spectrum scaling, m, ch, sc)
-            q_all = np.tensordot(c_all, mix, axes=([1, 4], [2, 3]))  # (nv, point, 3, w, s, m)
-            for qkey, c in members.items():
-                w, sk = weights.index(c._weight), spectra.index(c._spectrum_key)
-                bank._cache[qkey] = np.ascontiguousarray(q_all[:, :, :, w, sk])
-
     def at_side_wall_y(self, y_m: float) -> ReadingContext:
         """A copy of this context with the side-wall points at ``|y| = y_m`` (its own caches).
 
@@ -565,7 +528,7 @@ def scan(
             for j, k in enumerate(ks):
                 got[k] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
             memo.evaluations += len(ks)
-    _psd_lanes_at_levels(readings, contexts, items, memo, lanes)
+    psd_lanes_at_levels(readings, contexts, items, memo, lanes, _DEPENDS)
     rest = [it for it in items if it[0] not in lanes]
     cols: dict[str, list] = {
         k: [] for k in [*FACTORS, "reading", "id", "role", "value", "pass", "error"]
@@ -588,45 +551,6 @@ def scan(
         if progress is not None:
             progress(k + 1, len(readings))
     return pd.DataFrame(cols)
-
-
-#: The factors a claim of PSD_LANES may depend on (it reads PSDs, the vehicle and its modes).
-_PSD_FACTORS = tuple(
-    f for f in FACTORS if any(f in _DEPENDS[t] for t in ("psd", "vehicle", "points"))
-)
-
-
-def _psd_lanes_at_levels(readings, contexts, items, memo, lanes) -> None:
-    """The claims of PSD_LANES in every reading: once per combination of the levels of
-    :data:`_PSD_FACTORS` (in lanes, :func:`evaluate_psd_lanes`), into ``lanes`` (claim id ->
-    reading -> (value, pass, error)) and ``memo.deps``."""
-    psd_items = psd_lane_claims(items)
-    if not psd_items:
-        return
-    pos = [list(FACTORS).index(f) for f in _PSD_FACTORS]
-    first: dict[tuple, int] = {}
-    rep = []  # per reading: its representative's position among the evaluated contexts
-    for r in readings:
-        rep.append(first.setdefault(tuple(r[i] for i in pos), len(first)))
-    reps = [contexts[k] for k in _firsts(rep)]  # the j-th is the first reading of key j
-    res = evaluate_psd_lanes(reps, psd_items)
-    for cid, (fmt, ok, err, touched) in res.items():
-        deps = tuple(f for f in FACTORS if any(f in _DEPENDS[t] for t in touched))
-        if not set(deps) <= set(_PSD_FACTORS):
-            raise RuntimeError(f"claim {cid}: depends on {deps}, more than {_PSD_FACTORS}")
-        if memo.deps.setdefault(cid, deps) != deps:
-            raise RuntimeError(f"claim {cid}: depends on {deps}, before on {memo.deps[cid]}")
-        lanes[cid] = {k: (fmt[j], bool(ok[j]), float(err[j])) for k, j in enumerate(rep)}
-        memo.evaluations += len(reps)
-        memo.hits += len(readings) - len(reps)
-
-
-def _firsts(rep: list[int]) -> list[int]:
-    """The position of the first reading of each representative, in order."""
-    seen: dict[int, int] = {}
-    for k, j in enumerate(rep):
-        seen.setdefault(j, k)
-    return list(seen.values())
 
 
 def read_scan(path: str | Path) -> pd.DataFrame:
