@@ -435,7 +435,7 @@ def prefetch_sweep_parts(contexts: Sequence[ReadingContext], body: str) -> None:
         bank, xi = first.bank, list(next(iter(members))[5])
         weights = list(dict.fromkeys(c._weight for c in members.values()))
         spectra = list(dict.fromkeys(c._spectrum_key for c in members.values()))
-        mixes = {}
+        mixes: dict[tuple, ReadingContext] = {}
         for c in members.values():
             mixes.setdefault(c._spectrum_key, c)
         comps = bank.sweeps(first._vehicle, src)

@@ -113,19 +113,19 @@ def joint_y_scan(
             & scan_frame["speed_step_m_s"].isin(steps)
             & scan_frame["y_side_m"].astype(float).isin(ys)
         ]
-        levels = {f: part[f].tolist() for f in FACTORS}
+        at_level = {f: part[f].tolist() for f in FACTORS}
         # per claim, the factors of its key besides y
         at = {cid: [f for f in deps[cid] if f != "y_side_m"] for cid in set(part["id"])}
         for k, (cid, y, value, ok, err) in enumerate(
             zip(
                 part["id"].tolist(),
-                levels["y_side_m"],
+                at_level["y_side_m"],
                 part["value"].tolist(),
                 part["pass"].tolist(),
                 part["error"].tolist(),
             )
         ):
-            key = (cid, float(y)) + tuple(levels[f][k] for f in at[cid])
+            key = (cid, float(y)) + tuple(at_level[f][k] for f in at[cid])
             cache[key] = (value, bool(ok), float(err))
     # the claims that read only sweeps: every (combination, y) not taken from the level scan
     # at once, per speed grid (evaluate_lanes); those that read only PSDs once per distinct

@@ -134,12 +134,12 @@ class ReadingContext(ClaimContext):
         if key not in bank._cache:  # one object per distinct set of points
             bank._cache[key] = reading_points(bank.points, bank.vehicle.L, reading)
         self._points = bank._cache[key]
-        key = ("reading_spectrum", reading.amplitude, reading.cross_level)
-        if key not in bank._cache:
-            bank._cache[key] = reading_spectrum(reading)
-        self._spectrum = bank._cache[key]
-        key = ("reading_speeds", reading.speed_step_m_s)
-        if speeds_m_s is not None or key not in bank._cache:
+        skey = ("reading_spectrum", reading.amplitude, reading.cross_level)
+        if skey not in bank._cache:
+            bank._cache[skey] = reading_spectrum(reading)
+        self._spectrum = bank._cache[skey]
+        vkey = ("reading_speeds", reading.speed_step_m_s)
+        if speeds_m_s is not None or vkey not in bank._cache:
             step = float(reading.value("speed_step_m_s"))
             wanted = _speeds(step) if speeds_m_s is None else np.asarray(speeds_m_s, float)
             iv = np.clip(np.searchsorted(bank.speeds_m_s, wanted), 0, bank.speeds_m_s.size - 1)
@@ -148,9 +148,9 @@ class ReadingContext(ClaimContext):
             if speeds_m_s is not None:
                 self._iv, self._speeds = iv, bank.speeds_m_s[iv]
             else:  # one pair of arrays per speed step (never written to)
-                bank._cache[key] = (iv, bank.speeds_m_s[iv])
+                bank._cache[vkey] = (iv, bank.speeds_m_s[iv])
         if speeds_m_s is None:
-            self._iv, self._speeds = bank._cache[key]
+            self._iv, self._speeds = bank._cache[vkey]
         self._shape, self._av, self._ac = _amplitudes(reading)
         name, variant, band, transform = reading.value("ride_index")
         self._weight = bank.weight_specs.index((name, variant, band))
@@ -540,14 +540,14 @@ def scan(
             row["id"]: (row["value"], row["pass"], row["error"])
             for row in evaluate_reading(bank, r, rest, memo, ctx)
         }
-        got = [lanes[cid][k] if cid in lanes else rows[cid] for cid in order]
+        values = [lanes[cid][k] if cid in lanes else rows[cid] for cid in order]
         for f, lv in zip(FACTORS, r):
             cols[f].extend([lv] * n)
         cols["reading"].extend([k] * n)
         cols["id"].extend(order)
         cols["role"].extend(roles)
-        for j, c in enumerate(("value", "pass", "error")):
-            cols[c].extend([g[j] for g in got])
+        for j, name in enumerate(("value", "pass", "error")):
+            cols[name].extend([v[j] for v in values])
         if progress is not None:
             progress(k + 1, len(readings))
     return pd.DataFrame(cols)
