@@ -13,10 +13,11 @@ bit (the same operations per element, in the same order; ``tests/replication/tes
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import track as trk
 from ..parameters import FloorPoint
@@ -26,7 +27,8 @@ from .measures import LANES, PSD_LANES
 from .readings import FACTORS
 
 if TYPE_CHECKING:
-    from .scan import ReadingContext
+    from .readings import Reading
+    from .scan import ReadingContext, _Memo
 
 __all__ = [
     "LaneContext",
@@ -188,18 +190,58 @@ class PsdLanes:
         return self._vehicle
 
     def mode_hz(self, name: str) -> float:
-        """:meth:`ReadingContext.mode_hz` (the same for every lane)."""
+        """:meth:`ReadingContext.mode_hz` (the same for every lane).
+
+        Parameters
+        ----------
+        name : str
+            The mode's name without ``"car-body "`` (e.g. ``"1st bending"``).
+
+        Returns
+        -------
+        float
+            Damped frequency of the mode in the lanes' flexible body, Hz.
+        """
         self.touched.add("psd")
         return self.bank.mode_hz(self._vehicle, name)
 
     def psd_weights(self) -> np.ndarray:
-        """:meth:`ReadingContext.psd_weights` (the same for every lane)."""
+        """:meth:`ReadingContext.psd_weights` (the same for every lane).
+
+        Returns
+        -------
+        ndarray
+            Quadrature weights of the PSD frequencies, Hz.
+        """
         self.touched.add("psd")
         return self.bank.psd_grid(self._vehicle).weights
 
-    def psd(self, body: str, coherence: str = "partial", v_m_s: float = V_PSD, quantity="vertical"):
-        """:meth:`ReadingContext.psd` of every lane: the frequencies and, by name, the PSDs
-        as arrays (lane, frequency)."""
+    def psd(
+        self,
+        body: str,
+        coherence: str = "partial",
+        v_m_s: float = V_PSD,
+        quantity: str = "vertical",
+    ) -> tuple[np.ndarray, Mapping[str, np.ndarray]]:
+        """:meth:`ReadingContext.psd` of every lane.
+
+        Parameters
+        ----------
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+        coherence : {"correlated", "uncorrelated", "partial"}
+            Rail coherence model.
+        v_m_s : float
+            Speed, m/s.
+        quantity : {"vertical", "roll", "modal"}
+            As :meth:`ReadingContext.psd`.
+
+        Returns
+        -------
+        (ndarray, mapping of str to ndarray (lane, frequency))
+            The frequencies (Hz) and, by name, each lane's PSD ((m/s^2)^2/Hz, (rad/s^2)^2/Hz
+            or the modal coordinate's unit squared per Hz).
+        """
         self.touched.add("psd")
         key = ("psd", body, coherence, float(v_m_s), quantity)
         if key not in self._cache:
@@ -207,8 +249,29 @@ class PsdLanes:
             self._cache[key] = (f, self._spectra(body, coherence, v_m_s, quantity, None))
         return self._cache[key]
 
-    def psd_at(self, body: str, coherence: str, v_m_s: float, f_hz, point: str) -> np.ndarray:
-        """:meth:`ReadingContext.psd_at` of every lane, (lane, frequency)."""
+    def psd_at(
+        self, body: str, coherence: str, v_m_s: float, f_hz: ArrayLike, point: str
+    ) -> np.ndarray:
+        """:meth:`ReadingContext.psd_at` of every lane.
+
+        Parameters
+        ----------
+        body : str
+            Car-body variant, a key of :data:`railride.replication.context.BODIES`.
+        coherence : {"correlated", "uncorrelated", "partial"}
+            Rail coherence model.
+        v_m_s : float
+            Speed, m/s.
+        f_hz : array_like
+            Frequencies, Hz.
+        point : str
+            Floor point name.
+
+        Returns
+        -------
+        ndarray (lane, frequency)
+            Vertical acceleration PSD, (m/s^2)^2/Hz.
+        """
         self.touched.add("psd")
         return self._spectra(body, coherence, v_m_s, "vertical", f_hz)[point]
 
@@ -449,13 +512,33 @@ def prefetch_sweep_parts(contexts: Sequence[ReadingContext], body: str) -> None:
             bank._cache[qkey] = np.ascontiguousarray(q_all[:, :, :, w, sk])
 
 
-def psd_lanes_at_levels(readings, contexts, items, memo, lanes, depends) -> None:
+def psd_lanes_at_levels(
+    readings: Sequence[Reading],
+    contexts: Sequence[ReadingContext],
+    items: Sequence[tuple],
+    memo: _Memo,
+    lanes: dict[str, dict[int, tuple[str, bool, float]]],
+    depends: Mapping[str, tuple[str, ...]],
+) -> None:
     """The claims of PSD_LANES in every reading of the level scan.
 
     Once per combination of the levels of the factors a PSD, the vehicle or the points depend
-    on (``depends``: part -> factors, as :mod:`railride.replication.scan` declares them), in
-    lanes (:func:`evaluate_psd_lanes`); the values go into ``lanes`` (claim id -> reading
-    position -> (value, pass, error)) and each claim's factors into ``memo.deps``.
+    on, in lanes (:func:`evaluate_psd_lanes`).
+
+    Parameters
+    ----------
+    readings : sequence of Reading
+        The scan's readings.
+    contexts : sequence of ReadingContext
+        Their contexts, in the same order.
+    items : sequence of tuple
+        Parsed claims (the PSD-lane ones are taken).
+    memo : railride.replication.scan._Memo
+        Gets each claim's factors (``deps``) and the counts of evaluations and reuses.
+    lanes : dict
+        Gets claim id -> reading position -> (value, pass, error).
+    depends : mapping of str to tuple of str
+        Part of a context -> the factors it depends on (the scan's ``_DEPENDS``).
 
     Raises
     ------
