@@ -7,6 +7,7 @@ ranges are PARAMETER_SPEC / MODE_SPEC. Each case changes one thing in a copy of 
 files, so the shipped data are the control (they load).
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -132,6 +133,25 @@ def test_unreadable_vehicle_file(tmp_path, content, words):
     with pytest.raises(ParameterError) as err:
         load_vehicle(path)
     assert str(path) in str(err.value) and all(w in str(err.value) for w in words)
+
+
+def test_vehicle_table_rows_read_as_a_csv_reader_reads_them(tmp_path):
+    # Oracle: the shipped table, rewritten with a byte-order mark, blank lines and spaces after
+    # the commas, reads to the same vehicle; a row with a field too many is refused naming
+    # its row, one with a field too few has an empty unit (refused as a wrong unit).
+    lines = VEHICLE_CSV.read_text().splitlines()
+    path = tmp_path / "v.csv"
+    path.write_text("\ufeff" + "\n\n".join(x.replace(",", ", ") for x in lines) + "\n", "utf-8")
+    read = dataclasses.replace(load_vehicle(path, rigid=True), source=str(VEHICLE_CSV))
+    assert read == load_vehicle(VEHICLE_CSV, rigid=True)
+    mc = next(i for i, x in enumerate(lines) if x.startswith("mc,"))
+    for change, pattern in (
+        (lambda x: x + ",extra", rf"row {mc + 1} has \d+ fields, the header \d+"),
+        (lambda x: "mc,16900", r"'mc'.*unit.*'kg' \(SI\)"),
+    ):
+        path.write_text("\n".join(change(x) if i == mc else x for i, x in enumerate(lines)))
+        with pytest.raises(ParameterError, match=pattern):
+            load_vehicle(path, rigid=True)
 
 
 def test_a_duplicated_column_is_refused(tmp_path):

@@ -24,6 +24,18 @@ def test_roots_match_tabulated_values():
     )
 
 
+def test_tabulated_roots_equal_the_root_finder():
+    # Oracle: Brent's method on the scaled characteristic function (beam._solve_root), the
+    # path every root beyond the table takes. Both stop within xtol + rtol |z| (1e-15 +
+    # 1e-15 * 40) of the same simple root (slope |sin z| ~ 1), so they agree to ~1e-13.
+    from railride.beam import ROOTS_TABULATED, _solve_root
+
+    n = len(ROOTS_TABULATED)
+    solved = np.array([_solve_root(k) for k in range(n + 2)])
+    np.testing.assert_allclose(ROOTS_TABULATED, solved[:n], rtol=0, atol=1e-13)
+    np.testing.assert_array_equal(bending_roots(n + 2)[n:], solved[n:])  # beyond: solved
+
+
 def test_roots_solve_the_characteristic_equation_and_approach_asymptote():
     roots = bending_roots(12)
     assert np.all(np.abs(np.cos(roots) - 1 / np.cosh(roots)) < 1e-14)

@@ -59,10 +59,37 @@ def bending_roots(n_modes: int) -> np.ndarray:
     return np.array([_root(k) for k in range(int(n_modes))])
 
 
-@functools.cache
+#: The first twelve roots of cos z cosh z = 1 to double precision, as :func:`_solve_root`
+#: finds them (Blevins, *Formulas for natural frequency and mode shape*, Table 8-1, gives
+#: 4.73004074, 7.85320462, 10.9956078, ...). Tabulated so that building a model, which
+#: evaluates the shapes, does not import scipy.optimize (about 0.3 s): a command refusing a
+#: size it computes from the model answers within a second. ``tests/test_beam.py`` checks
+#: each against the root finder.
+ROOTS_TABULATED = (
+    4.730040744862704,
+    7.853204624095838,
+    10.995607838001671,
+    14.137165491257464,
+    17.27875965739948,
+    20.42035224562606,
+    23.561944902040455,
+    26.703537555508188,
+    29.845130209103253,
+    32.986722862692815,
+    36.12831551628262,
+    39.269908169872416,
+)
+
+
 def _root(k: int) -> float:
-    """The (k+1)-th root, found once per process (every model build evaluates the shapes)."""
-    # imported here, not at module level: scipy.optimize costs 0.1-0.2 s to import and most
+    """The (k+1)-th root: tabulated for the first twelve, else found by :func:`_solve_root`."""
+    return ROOTS_TABULATED[k] if k < len(ROOTS_TABULATED) else _solve_root(k)
+
+
+@functools.cache
+def _solve_root(k: int) -> float:
+    """The (k+1)-th root by Brent's method in its bracket, once per process."""
+    # imported here, not at module level: scipy.optimize costs 0.1-0.3 s to import and most
     # processes that import railride (drawing, rigid bodies, the CLI's help) never need it
     from scipy.optimize import brentq
 

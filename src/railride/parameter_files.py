@@ -14,8 +14,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
-
 from ._checks import ParameterError, check_instance, check_path
 from .parameters import (
     PARAMETER_SPEC,
@@ -35,7 +33,15 @@ __all__ = ["MAX_TABLE_BYTES", "default_modes_path", "load_modes", "load_points",
 MAX_TABLE_BYTES = 1 << 20
 
 
-def _read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
+def _read_csv(path: Path, required: tuple[str, ...]) -> list[dict[str, str]]:
+    """The rows of a small CSV table as text, keyed by its (stripped) header names.
+
+    Read with the standard library's csv module, not pandas: the vehicle's three tables are
+    read by every command, and pandas costs 0.3-0.5 s to import, which would keep a command
+    that refuses a size it computes from the vehicle from answering within a second. Blank
+    lines are skipped, spaces after a comma ignored, a UTF-8 byte-order mark dropped; a row
+    with more fields than the header is refused, one with fewer has the rest empty.
+    """
     if not path.is_file():
         what = "is a directory, not a file" if path.is_dir() else "file not found"
         raise ParameterError(f"{path}: {what}")
@@ -47,37 +53,33 @@ def _read_csv(path: Path, required: tuple[str, ...]) -> pd.DataFrame:
             "nodes and shapes is a CSV with columns node and w, or UFF)"
         )
     try:
-        table = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
-    except pd.errors.EmptyDataError:
-        raise ParameterError(
-            f"{path}: empty file (no header); expected columns {list(required)}"
-        ) from None
-    except (ValueError, OSError, UnicodeDecodeError) as exc:  # pandas: ParserError et al.
+        with open(path, newline="", encoding="utf-8-sig") as handle:
+            lines = [r for r in csv.reader(handle, skipinitialspace=True) if r]
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise ParameterError(f"{path}: not a readable CSV table ({exc})") from None
-    table.columns = [str(c).strip() for c in table.columns]
-    _check_unique_header(path)
-    missing = [c for c in required if c not in table.columns]
-    if missing:
-        raise ParameterError(
-            f"{path}: missing column(s) {missing}; expected columns {list(required)}"
-        )
-    return table
-
-
-def _check_unique_header(path: Path) -> None:
-    """Refuse a header naming a column twice (pandas would rename the second ``value.1`` and
-    the first would be read silently, even where the two disagree)."""
-    try:
-        with open(path, newline="") as handle:
-            header = [c.strip() for c in next(csv.reader(handle), [])]
-    except (OSError, UnicodeDecodeError, csv.Error):
-        return  # pandas has read it; nothing more to say here
+    if not lines:
+        raise ParameterError(f"{path}: empty file (no header); expected columns {list(required)}")
+    header = [c.strip() for c in lines[0]]
     twice = sorted({c for c in header if header.count(c) > 1})
-    if twice:
+    if twice:  # a second column of the same name would be read, or ignored, silently
         raise ParameterError(
             f"{path}: column(s) {twice} appear more than once in the header; expected each "
             "column once"
         )
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise ParameterError(
+            f"{path}: missing column(s) {missing}; expected columns {list(required)}"
+        )
+    rows = []
+    for i, fields in enumerate(lines[1:]):
+        if len(fields) > len(header):
+            raise ParameterError(
+                f"{path}: not a readable CSV table (row {i + 2} has {len(fields)} fields, the "
+                f"header {len(header)})"
+            )
+        rows.append(dict(zip(header, fields + [""] * (len(header) - len(fields)))))
+    return rows
 
 
 def _number(path: Path, what: str, text: str) -> float:
@@ -132,7 +134,7 @@ def load_modes(path: str | Path, plausibility: bool = True) -> tuple[FlexibleMod
     path = check_path("modes", path)
     table = _read_csv(path, ("kind", "order", "f_hz", "zeta"))
     modes = []
-    for i, (_, row) in enumerate(table.iterrows()):
+    for i, row in enumerate(table):
         what = f"row {i + 2}"
         order = _number(path, f"{what}: 'order'", row["order"])
         if order != int(order):
@@ -200,7 +202,7 @@ def load_vehicle(
         raise ValueError(f"modes = {str(modes)!r} and rigid=True: give one or the other")
     table = _read_csv(path, ("symbol", "value", "unit"))
     values: dict[str, Any] = {}  # floats, keyword arguments of Vehicle
-    for i, (_, row) in enumerate(table.iterrows()):
+    for i, row in enumerate(table):
         symbol = row["symbol"].strip()
         what = f"row {i + 2}, parameter {symbol!r}"
         if symbol not in PARAMETER_SPEC:
@@ -279,7 +281,7 @@ def load_points(path: str | Path, vehicle: Vehicle | None = None) -> dict[str, F
         check_instance("vehicle", vehicle, Vehicle, "a railride.parameters.Vehicle or None")
     table = _read_csv(path, ("name", "x_m", "y_m"))
     points: dict[str, FloorPoint] = {}
-    for i, (_, row) in enumerate(table.iterrows()):
+    for i, row in enumerate(table):
         name = row["name"].strip()
         if not name:
             raise _fail(str(path), f"row {i + 2}: 'name'", name, "a non-empty name")

@@ -42,11 +42,12 @@ from dataclasses import dataclass, field, fields, replace
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
-import pandas as pd
 
 from ._checks import ParameterError, check_instance
 
 if TYPE_CHECKING:
+    import pandas as pd
+
     from .modeset import ModeSet
 
 __all__ = [
@@ -762,4 +763,6 @@ def parameter_table(vehicle: Vehicle) -> pd.DataFrame:
         for f in fields(vehicle)
         if f.name in PARAMETER_SPEC
     ]
+    import pandas as pd  # here: reading and checking a vehicle needs no pandas
+
     return pd.DataFrame(rows, columns=["symbol", "value", "unit", "description"])
