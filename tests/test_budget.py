@@ -146,3 +146,35 @@ def test_cli_sizes_are_refused_up_front_in_one_line(capsys, tmp_path, args, word
     for word in words:
         assert word in err, (word, err)
     assert not out.exists()
+
+
+#: The issue's size refusals (#22), each answered before anything is computed.
+_REFUSALS = [
+    ["simulate", "--speed-kmh", "300", "--track-km", "1e5"],
+    ["map", "--dx-m", "1e-4", "--dy-m", "1e-4"],
+    ["map", "--speeds-kmh", "90:396:0.01"],
+    ["sweep", "--points=-1,0"],
+    ["chart", "--values", "6:16:0.0001"],
+]
+
+
+@pytest.mark.parametrize("argv", _REFUSALS, ids=lambda a: " ".join(a[:3]))
+def test_size_refusals_import_none_of_the_heavy_packages(argv, tmp_path):
+    # Oracle: the modules loaded, not a clock. A refusal within a second on a quiet machine
+    # (benchmarks/README.md) needs the interpreter, numpy and the vehicle only: pandas,
+    # scipy.linalg and scipy.optimize cost 0.2-0.5 s each to import, so a refusal that
+    # reaches any of them is one that computes (a model's eigen-analysis, a table) first.
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\nfrom railride.cli import main\n"
+        f"rc = main({[*argv, '--out', str(tmp_path / 'x.csv')]!r})\n"
+        "heavy = [m for m in ('pandas', 'scipy.linalg', 'scipy.optimize', 'matplotlib')"
+        " if m in sys.modules]\n"
+        "print(rc, heavy)\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert run.stdout.strip() == "2 []", (run.stdout, run.stderr)
+    assert len(run.stderr.strip().splitlines()) == 1, run.stderr
+    assert not (tmp_path / "x.csv").exists()

@@ -343,7 +343,6 @@ def _cmd_simulate(args) -> int:
     import numpy as np
 
     from . import simulate, track
-    from .response import output_psd, wheel_transfer
 
     if args.profile:  # a run over a given profile
         return cli_measured.simulate_over_profile(args, _build, _parse_points)
@@ -385,6 +384,8 @@ def _cmd_simulate(args) -> int:
     if args.quantity != "vertical":
         return 0
     # the same indices from the frequency domain, side by side (0.002 Hz resolves every peak)
+    from .response import output_psd, wheel_transfer
+
     f = np.linspace(args.f_min, args.f_max, round((args.f_max - args.f_min) / 0.002) + 1)
     rows = {k: model.body_vector(p.x_m, p.y_m) for k, p in points.items()}
     psd = output_psd(wheel_transfer(model, f, rows), spectrum, v, coherence)
@@ -426,16 +427,21 @@ def _cmd_map(args) -> int:
     half = 0.5 * model.vehicle.width if args.half_width_m is None else args.half_width_m
     half = check_half_width(model, "--half-width-m", half)
     speeds = kmh_to_m_s(speeds_kmh)
+
+    def check_size(n_nodes: int) -> None:
+        rows, nbytes, seconds = map_estimate(
+            model.vehicle.L, half, args.dx_m, args.dy_m, speeds.size, 1, n_nodes, worst=True
+        )
+        budget.check(
+            f"--dx-m = {args.dx_m:g}, --dy-m = {args.dy_m:g}, --speeds-kmh: {speeds.size} speeds",
+            nbytes,
+            seconds,
+            f"{rows:.4g} rows of the map",
+        )
+
+    check_size(0)  # the map alone, before the grid's eigen-analysis (the response adds time)
     grid = ride_grid(model, v_min_m_s=float(speeds.min()))
-    rows, nbytes, seconds = map_estimate(
-        model.vehicle.L, half, args.dx_m, args.dy_m, speeds.size, 1, grid.size, worst=True
-    )
-    budget.check(
-        f"--dx-m = {args.dx_m:g}, --dy-m = {args.dy_m:g}, --speeds-kmh: {speeds.size} speeds",
-        nbytes,
-        seconds,
-        f"{rows:.4g} rows of the map",
-    )
+    check_size(grid.size)
     fr = floor_response(
         model, grid, track.by_name(args.spectrum), speeds, args.coherence, args.definition
     )
@@ -466,12 +472,12 @@ _VALUE_UNIT = {"bending1.f_hz": "Hz", "bending1.zeta": ""}
 
 
 def _cmd_chart(args) -> int:
-    from . import track
+    speeds_kmh = args.speeds_kmh
+    values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
+    from . import track  # after the cheap checks: charts and studies import pandas
     from .charts import design_chart, minimum_frequency
     from .studies import Evaluator
 
-    speeds_kmh = args.speeds_kmh
-    values = parse_range("--values", args.values, 0.0, math.inf, _VALUE_UNIT[args.parameter])
     model = _build(args)
     if args.tune:
         return _tune_chart(args, model, values)

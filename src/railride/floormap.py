@@ -23,9 +23,9 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike
 
 from . import budget
@@ -36,6 +36,10 @@ from .model import BODY_PARTS, Model
 from .response import band_integrals_by_coherence, wheel_transfer
 from .ride import DEFINITIONS, PAPER_DEFINITION, ride_index_weight
 from .units import KMH_PER_M_S
+
+if TYPE_CHECKING:
+    import pandas as pd
+
 
 __all__ = [
     "COARSE_M",
@@ -513,6 +517,8 @@ def worst_point(
             rows.append((coh, v, v * KMH_PER_M_S, x, y, float(d.from_mean_square(ms_best))))
             if progress is not None:
                 progress(len(rows), n_cases)
+    import pandas as pd  # here: a map refused for its size never needs pandas
+
     out = pd.DataFrame(rows, columns=["coherence", "v_m_s", "v_kmh", "x_m", "y_m", "index"])
     out["definition"] = fr.definition
     return out
@@ -555,6 +561,8 @@ def floor_map(
     xs, ys = floor_grid(fr.model.vehicle.L, half_width_m, dx_m, dy_m)
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     values = fr.index(gx, gy)
+    import pandas as pd
+
     frames = []
     for coh, idx in values.items():
         for iv, v in enumerate(fr.speeds_m_s):

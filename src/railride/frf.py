@@ -17,13 +17,16 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike
-from scipy import linalg
 
 from .model import Model
+
+if TYPE_CHECKING:
+    import pandas as pd
+
 
 __all__ = ["POLE_RESIDUE_RTOL", "PoleResidue", "modes", "omega", "output_frf", "receptance"]
 
@@ -179,6 +182,8 @@ class PoleResidue:
         minv_c = np.linalg.solve(model.M, model.C)
         a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv_k, -minv_c]])
         b = np.vstack([np.zeros_like(model.D), np.linalg.solve(model.M, model.D)])
+        from scipy import linalg  # here: scipy.linalg costs 0.1-0.3 s to import
+
         lam, vec = linalg.eig(a)
         right = np.linalg.solve(vec, b)
         pr = cls(lam, vec[:n], right)
@@ -356,6 +361,8 @@ def modes(model: Model) -> pd.DataFrame:
         magnitude that the eigenvalues are lost in round-off): such a table is never returned.
     """
     check_model(model)
+    from scipy import linalg
+
     w2, phi = linalg.eigh(model.K, model.M)
     _check_eigenvalues(model, w2)
     f_und = np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * np.pi)
@@ -403,6 +410,8 @@ def modes(model: Model) -> pd.DataFrame:
                 "zeta >= 0; check the damping parameters and the magnitudes of the vehicle file"
             )
         records.append((i + 1, _mode_name(model, phi[:, i]), f_und[i], f_d, zeta))
+    import pandas as pd
+
     return pd.DataFrame(records, columns=["mode", "name", "f_undamped_hz", "f_damped_hz", "zeta"])
 
 

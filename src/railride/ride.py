@@ -20,10 +20,9 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike
 
 from . import comfort
@@ -42,6 +41,10 @@ from .response import (
 )
 from .track import TrackSpectrum
 from .units import KMH_PER_M_S
+
+if TYPE_CHECKING:
+    import pandas as pd
+
 
 __all__ = [
     "DEFINITIONS",
@@ -395,6 +398,8 @@ def ride_sweep(
     nv, npt, nc = speeds.size, len(names), len(ms)
     values = np.stack([d.from_mean_square(m) for m in ms.values()])  # (nc, nv, npt)
     v_col = np.tile(speeds, nc * npt)
+    import pandas as pd  # here: a command refusing a size before the sweep never needs it
+
     return pd.DataFrame(
         {
             "coherence": np.repeat(np.array(list(ms), dtype=object), npt * nv),

@@ -101,10 +101,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike
 
 from . import budget
@@ -143,6 +142,10 @@ from .simulate_modal import (  # noqa: F401 (re-exported: the names of railride.
     transient_s,
 )
 from .units import KMH_PER_M_S
+
+if TYPE_CHECKING:
+    import pandas as pd
+
 
 __all__ = [
     "DEFAULT_BAND_HZ",
@@ -470,6 +473,8 @@ class TrackRun:
             np.repeat(self.x_m, n),
             np.repeat(self.y_m, n),
         )
+        import pandas as pd  # here: a run refused for its size never needs pandas
+
         return pd.DataFrame(
             {
                 **dict(zip(_FIXED_COLUMNS, fixed)),
@@ -731,16 +736,22 @@ def run_track(
 
     fs, dx, offsets, integer = sample_rate(model, v, fs_min)
     n = round(record_s * fs)
+    what = "record_s" if track_m is None else "track_m"
+
+    def check_size(n_discard: int) -> None:
+        nbytes, seconds = run_estimate(n, n_discard, len(names), offsets.size, integer)
+        check_budget(
+            f"{what} = {record_s if track_m is None else track_m:g}",
+            nbytes,
+            seconds,
+            f"{n + n_discard:.4g} samples at {fs:g} Hz x {len(names)} point(s)",
+        )
+
+    check_size(0)  # the record alone, before the eigen-analysis (a start from rest adds more)
     modal = modal_form(model)
     n_discard = 0 if start == "periodic" else math.ceil(transient_s(modal) * fs)
-    nbytes, seconds = run_estimate(n, n_discard, len(names), offsets.size, integer)
-    what = "record_s" if track_m is None else "track_m"
-    check_budget(
-        f"{what} = {record_s if track_m is None else track_m:g}",
-        nbytes,
-        seconds,
-        f"{n + n_discard:.4g} samples at {fs:g} Hz x {len(names)} point(s)",
-    )
+    if n_discard:
+        check_size(n_discard)
     rails = _rails(spectrum, n, dx, int(seed), coherence, (f_lo, f_hi), v, method)
 
     g = modal.output_matrix(acceleration_rows(model, rows))

@@ -31,13 +31,14 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike
 
 from . import comfort
 from ._checks import check_number
 
 if TYPE_CHECKING:
+    import pandas as pd
+
     from .simulate import TrackRun
 
 __all__ = [
@@ -206,6 +207,8 @@ def comfort_time(
                 "record_s": run.record_s,
             }
         )
+    import pandas as pd  # here: a run refused for its size never needs pandas
+
     return pd.DataFrame(rows)
 
 
@@ -270,6 +273,8 @@ def comfort_psd(
                 "sperling_wz": comfort.sperling_wz(f, g[:, j], band=band),
             }
         )
+    import pandas as pd
+
     return pd.DataFrame(rows)
 
 

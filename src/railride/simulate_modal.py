@@ -15,7 +15,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import linalg
 
 from .model import Model
 from .simulate_comfort import _positive
@@ -182,6 +181,8 @@ def modal_form(model: Model) -> ModalForm:
         be matched, or the eigenvector matrix is too ill-conditioned for a modal simulation.
     """
     a, b = state_space(model)
+    from scipy import linalg  # here: a run refused for its size never needs scipy.linalg
+
     lam, v = linalg.eig(a)
     if np.any(lam.real >= 0):
         raise ValueError(
@@ -235,6 +236,8 @@ def foh_coefficients(poles: ArrayLike, h_s: float) -> tuple[np.ndarray, np.ndarr
     mu, b0, b1 = (np.empty(lam.size, dtype=complex) for _ in range(3))
     block = np.zeros((3, 3), dtype=complex)
     block[0, 1] = block[1, 2] = 1.0
+    from scipy import linalg
+
     for i, z in enumerate(lam * h):
         block[0, 0] = z
         e = linalg.expm(block)
