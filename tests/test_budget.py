@@ -174,7 +174,7 @@ def test_size_refusals_import_none_of_the_heavy_packages(argv, tmp_path):
         " if m in sys.modules]\n"
         "print(rc, heavy)\n"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    run = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True)
     assert run.stdout.strip() == "2 []", (run.stdout, run.stderr)
     assert len(run.stderr.strip().splitlines()) == 1, run.stderr
     assert not (tmp_path / "x.csv").exists()
