@@ -37,6 +37,7 @@ for _ in range(n):
                     "--out",
                     os.path.join(tempfile.gettempdir(), "rb_x.csv"),
                 ],
+                check=False,
                 capture_output=True,
                 text=True,
                 cwd=tempfile.gettempdir(),
