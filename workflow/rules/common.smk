@@ -1,5 +1,6 @@
 # Shared definitions: input files, library sources, target lists; the config checks.
 
+import os
 import sys
 from pathlib import Path
 

@@ -115,7 +115,7 @@ def items_inputs(names):
 
 
 def items_params(names):
-    """The slice of the config that shapes these items (a change reruns only their rules)."""
+    """The slice of the config that shapes these items (a change reruns their batch)."""
     p = dict(
         figures=list(names),
         opts={n: config.get(n, {}) for n in names},
@@ -130,6 +130,43 @@ def items_params(names):
     if any(n in SWEEP_FIGURES for n in names):
         p["marks_kmh"] = config["ride"]["marks_kmh"]
     return p
+
+
+# The default target makes the items in two batch jobs, one process each, so that the
+# interpreter, numpy, pandas, matplotlib and the library are imported twice instead of once per
+# item (the imports were 18 of the 32 CPU-s of the per-item jobs). Balanced for two cores; the
+# ride-index figures wait for the ride sweeps.
+BATCHES = {
+    "figures_psd": [n for n in ITEMS if n not in SWEEP_FIGURES],
+    "figures_speed": SWEEP_FIGURES,
+}
+BATCH_OF = {name: batch for batch, names in BATCHES.items() for name in names}
+
+
+def items_named():
+    """The items whose rule or file the command line names (a target, --forcerun, --until,
+    --omit-from); empty while the Snakefile is parsed (the settings come later)."""
+    s = workflow.dag_settings
+    if s is None:
+        return []
+    words = {
+        os.path.normpath(str(w))
+        for w in (*s.targets, *s.forcerun, *s.until, *s.omit_from)
+    }
+    return [
+        n
+        for n in ITEMS
+        if n in words
+        or any(os.path.normpath(p) in words for p in item_outputs(n).values())
+    ]
+
+
+def batch_gate(wildcards):
+    """Nothing for the default run. When the command line names an item, a file that no rule
+    makes: the batch cannot run, so every item is made by its own rule (the rule named is the
+    one that runs, `--forcerun fig09` redraws Fig. 9)."""
+    named = items_named()
+    return [f"results/.per-item rules asked for: {' '.join(named)}"] if named else []
 
 
 ALL_TARGETS += [

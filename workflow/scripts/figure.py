@@ -1,4 +1,5 @@
-"""Figures and tables: for each name in the ``figures`` param, compute its tidy data
+"""Figures and tables: for each name in the ``figures`` param that has outputs in this job
+(a batch makes all of them, an item's rule one), compute its tidy data
 (railride.replication.figures), write every data output (``{name}_data``, ``{name}_modes``, ...) and, for a
 figure, draw it (railride.replication.plots, style = the ``style`` input) and save PNG and PDF from the
 same Figure. Each item's rule (workflow/rules/figures.smk) names one item; the ride sweeps of
@@ -11,9 +12,13 @@ from _common import start_log, write_csv, write_text  # noqa: I001  (sets BLAS t
 
 from _compute import compute
 
+KEYS = ("data", "html")
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = start_log(sm)
-for name in sm.params.figures:
+# The items this job makes: those of the ``figures`` param (its batch) with outputs here
+# (every item writes its data, or for the errata page its HTML).
+names = [n for n in sm.params.figures if any(hasattr(sm.output, f"{n}_{k}") for k in KEYS)]
+for name in names:
     frames = compute(sm, name)
     for kind, value in frames.items():
         target = getattr(sm.output, f"{name}_{kind}")
