@@ -7,9 +7,12 @@ Figure. Params: ``marks_kmh`` (speeds marked on Figs. 12-15). Frames: ``data`` (
 """
 
 import logging
+import time
 
 import matplotlib
+import numpy as np
 from _common import mark_reading, save_figure
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from railride.replication import plots as P
 
@@ -62,12 +65,30 @@ def draw(sm, name, frames):
     The layout (constrained) is computed once, before saving, and then frozen: both files get
     the same layout, and neither save lays the figure out again (savefig runs an extra
     complete draw for a figure with a layout engine; freezing saved ~25 % of the drawing).
+    The layout is made on the Agg canvas at the PNG's dpi, so that the PNG save reuses its
+    renderer and with it the text metrics and mathtext already computed (a third of the text
+    layouts fewer; the axes move by a fraction of a pixel at most).
     """
     marks = sm.params.get("marks_kmh", None)
     png, pdf = getattr(sm.output, f"{name}_png"), getattr(sm.output, f"{name}_pdf")
+    cpu = [time.process_time()]
     with matplotlib.rc_context(fname=sm.input.style):
         fig = _figure(name, frames, marks)
+        FigureCanvasAgg(fig)
+        fig.set_dpi(matplotlib.rcParams["savefig.dpi"])
+        cpu.append(time.process_time())
         freeze_layout(fig)
         mark_reading(fig, sm)
-        save_figure(fig, [png, pdf])
-    logging.getLogger("railride.workflow").info("%s: wrote %s, %s", name, png, pdf)
+        cpu.append(time.process_time())
+        save_figure(fig, [png])
+        cpu.append(time.process_time())
+        save_figure(fig, [pdf])
+        cpu.append(time.process_time())
+    d = np.diff(cpu)
+    logging.getLogger("railride.workflow").info(
+        "%s: wrote %s, %s (CPU s: figure %.2f, layout %.2f, PNG %.2f, PDF %.2f)",
+        name,
+        png,
+        pdf,
+        *d,
+    )
