@@ -64,11 +64,25 @@ def tree(tmp_path_factory) -> Path:
     return dst
 
 
+def _jobs(proc: subprocess.CompletedProcess) -> set[str]:
+    """The rules of the jobs a run (or dry run) lists in its job table."""
+    out = proc.stdout + proc.stderr
+    return set(re.findall(r"^(\w+)\s+\d+$", out, flags=re.MULTILINE)) - {"all", "total"}
+
+
 @pytest.fixture(scope="module")
 def run(tree):
     proc = _snakemake(tree, "--configfile", "reduced.yaml")
     assert proc.returncode == 0, proc.stderr[-4000:]
+    (tree / "first_run_jobs.txt").write_text("\n".join(sorted(_jobs(proc))))
     return tree
+
+
+def test_default_target_draws_the_items_in_batches(run):
+    # the figure items in the batch jobs (one process for several items), none by its own rule
+    jobs = set((run / "first_run_jobs.txt").read_text().split())
+    assert {"figures_psd", "figures_speed", "ride_sweeps", "fig16"} <= jobs, jobs
+    assert not jobs & set(FIGURES + ["table3", "errata"]), jobs
 
 
 def test_every_output_exists_and_parses(run):
@@ -167,14 +181,61 @@ def test_rerun_with_nothing_changed_does_nothing(run):
 
 
 def test_forcerun_one_figure_redraws_that_figure_only(run):
-    # one rule per figure: --forcerun fig09 with the default target reruns fig09 (and the
-    # target rule), nothing else; the data it writes are the same bytes
+    # --forcerun fig09 with the default target reruns fig09's own rule (not its batch, not the
+    # other items: the batch's files are up to date for the items' rules), nothing else; the
+    # data it writes are the same bytes
     before = (run / "results" / "data" / "fig09.csv").read_bytes()
     proc = _snakemake(run, "--configfile", "reduced.yaml", "--forcerun", "fig09")
     assert proc.returncode == 0, proc.stderr[-3000:]
-    jobs = set(re.findall(r"^(\w+)\s+\d+$", proc.stdout + proc.stderr, flags=re.MULTILINE))
-    assert jobs - {"all", "total"} == {"fig09"}, jobs
+    assert _jobs(proc) == {"fig09"}, _jobs(proc)
     assert (run / "results" / "data" / "fig09.csv").read_bytes() == before
+    # and after it, the default target (the batches again) has nothing to do
+    proc = _snakemake(run, "--configfile", "reduced.yaml", "-n")
+    assert proc.returncode == 0 and _jobs(proc) == set(), _jobs(proc)
+
+
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        # an item's rule or file named as the target or in --forcerun / --until: its own rule
+        (("fig13", "--forcerun", "fig13"), {"fig13"}),
+        (("--forcerun", "fig13"), {"fig13"}),
+        (("--forcerun", "results/figures/fig03.png"), {"fig03"}),
+        (("results/figures/fig06.png", "--forcerun", "fig06"), {"fig06"}),
+        (("--forcerun", "fig04", "fig14"), {"fig04", "fig14"}),
+        (("--forcerun", "ride_sweeps", "--until", "fig12"), {"ride_sweeps", "fig12"}),
+        # the batches themselves; a rerun of the sweeps redraws the ride-index figures
+        (("--forcerun", "figures_speed"), {"figures_speed"}),
+        (("--forcerun", "ride_sweeps"), {"ride_sweeps", "figures_speed"}),
+    ],
+)
+def test_the_rule_named_is_the_rule_that_runs(run, args, expected):
+    # Oracle: the job table of a dry run after the full run (nothing else is out of date)
+    proc = _snakemake(run, "--configfile", "reduced.yaml", "-n", *args)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert _jobs(proc) == expected, (args, _jobs(proc))
+
+
+def test_item_targets_are_up_to_date_after_the_batches(run):
+    # the items' rules share their batch's inputs and params: nothing to do for them
+    for target in ("fig09", "fig13", "table3", "results/figures/fig05.png"):
+        proc = _snakemake(run, "--configfile", "reduced.yaml", "-n", target)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        assert _jobs(proc) == set(), (target, _jobs(proc))
+
+
+def test_list_rules_names_every_item_and_batch():
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--list-rules"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=HANG_GUARD_S,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    listed = set(re.findall(r"^(\w+)", proc.stdout, flags=re.MULTILINE))
+    assert set(FIGURES + ["fig16", "table3", "figures_psd", "figures_speed"]) <= listed
 
 
 @pytest.mark.parametrize(
