@@ -28,7 +28,6 @@ include: "workflow/rules/items.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/readings.smk"
 include: "workflow/rules/validation.smk"
-include: "workflow/rules/timedomain.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/studies.smk"  # separate targets (README "Design studies")
 
@@ -38,6 +37,5 @@ rule all:
     default_target: True
     input:
         ALL_TARGETS,
-        FIG16_TARGETS,
         rules.readings.output,
         "results/validation.html",

@@ -81,8 +81,8 @@ def run(tree):
 def test_default_target_draws_the_items_in_batches(run):
     # the figure items in the batch jobs (one process for several items), none by its own rule
     jobs = set((run / "first_run_jobs.txt").read_text().split())
-    assert {"figures_psd", "figures_speed", "ride_sweeps", "fig16"} <= jobs, jobs
-    assert not jobs & set(FIGURES + ["table3", "errata"]), jobs
+    assert {"figures_psd", "figures_speed"} <= jobs, jobs
+    assert not jobs & set(FIGURES + ["fig16", "table3", "errata", "ride_sweeps"]), jobs
 
 
 def test_every_output_exists_and_parses(run):
@@ -203,10 +203,12 @@ def test_forcerun_one_figure_redraws_that_figure_only(run):
         (("--forcerun", "results/figures/fig03.png"), {"fig03"}),
         (("results/figures/fig06.png", "--forcerun", "fig06"), {"fig06"}),
         (("--forcerun", "fig04", "fig14"), {"fig04", "fig14"}),
-        (("--forcerun", "ride_sweeps", "--until", "fig12"), {"ride_sweeps", "fig12"}),
-        # the batches themselves; a rerun of the sweeps redraws the ride-index figures
+        (("--forcerun", "fig16"), {"fig16"}),
+        (("--forcerun", "ride_sweeps"), {"ride_sweeps"}),
+        (("results/intermediate/ride_sweeps.csv", "--forcerun", "ride_sweeps"), {"ride_sweeps"}),
+        (("--until", "fig12", "--forcerun", "fig12", "fig13"), {"fig12"}),
+        # the batches themselves
         (("--forcerun", "figures_speed"), {"figures_speed"}),
-        (("--forcerun", "ride_sweeps"), {"ride_sweeps", "figures_speed"}),
     ],
 )
 def test_the_rule_named_is_the_rule_that_runs(run, args, expected):
@@ -235,7 +237,8 @@ def test_list_rules_names_every_item_and_batch():
     )
     assert proc.returncode == 0, proc.stderr[-2000:]
     listed = set(re.findall(r"^(\w+)", proc.stdout, flags=re.MULTILINE))
-    assert set(FIGURES + ["fig16", "table3", "figures_psd", "figures_speed"]) <= listed
+    items = FIGURES + ["fig16", "table3", "errata", "ride_sweeps"]
+    assert set(items + ["figures_psd", "figures_speed"]) <= listed
 
 
 @pytest.mark.parametrize(

@@ -64,6 +64,9 @@ LIB_COMPUTE = [
         "replication/figures",
     )
 ]
+SIMULATE_LIB = [
+    f"src/railride/{m}.py" for m in ("simulate", "simulate_modal", "simcheck")
+]
 LIB_PLOT = ["src/railride/plots.py", "src/railride/replication/plots.py"]
 LIB_REPORT = ["src/railride/report.py", "src/railride/replication/report.py"]
 CLAIMS = "data/targets/claims.csv"

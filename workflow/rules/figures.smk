@@ -1,7 +1,7 @@
-# Figures 3-15, Table 3 and the errata page ("items"). For each item the script
-# workflow/scripts/figure.py computes its tidy data (railride.replication.figures), writes it as CSV
-# (results/data/, results/tables/) and draws it (railride.replication.plots, style workflow/matplotlibrc)
-# into results/figures/NAME.png and .pdf.
+# Figures 3-16, Table 3, the errata page and the ride sweeps ("items", items.smk). For each
+# item the script workflow/scripts/figure.py computes its tidy data (railride.replication.figures,
+# railride.simcheck), writes it as CSV (results/data/, results/tables/) and draws it
+# (railride.replication.plots, style workflow/matplotlibrc) into results/figures/NAME.png, .pdf.
 #
 # One rule per item, named after it, so that a rule name means one figure everywhere:
 # `snakemake --cores 2 fig09` builds Fig. 9 and what it needs, `snakemake --cores 2 --forcerun
@@ -18,31 +18,8 @@
 # wrote are up to date for the other; for the same reason only the batches have a benchmark:
 # file (Snakemake dates a job's outputs by its benchmark file too, and an item's file from an
 # older run would make the item out of date after every batch run).
-# Figs. 12-15 select from one shared ride sweep (results/intermediate/ride_sweeps.csv).
-
-
-rule ride_sweeps:
-    """The ride index of every point, body variant and coherence model against speed, once for
-    Figs. 12-15 (railride.replication.figures.ride_sweeps)."""
-    input:
-        **VEHICLE_INPUTS,
-    output:
-        ride_sweeps_data=SWEEPS,
-    log:
-        "results/logs/ride_sweeps.log",
-    benchmark:
-        "results/benchmarks/ride_sweeps.tsv"
-    conda:
-        CONDA_ENV
-    params:
-        figures=["ride_sweeps"],
-        opts={"ride_sweeps": FIGURES_RIDE},
-        spectrum=config["spectrum"],
-        grid=config["grid"],
-        ride_index=FIGURES_RIDE_INDEX,
-        reading=FIGURES_AT,
-    script:
-        "../scripts/figure.py"
+# Figs. 12-15 select from one ride sweep, computed once in the job that draws them and written
+# to results/intermediate/ride_sweeps.csv by the item ride_sweeps.
 
 
 for _name in ITEMS:

@@ -1,17 +1,29 @@
-# Figures 3-15, Table 3 and the errata page ("items"): what each writes, reads and is shaped
-# by, and how the report shows it. The rules are in figures.smk.
+# Figures 3-16, Table 3, the errata page and the ride sweeps of Figs. 12-15 ("items"): what
+# each writes, reads and is shaped by, and how the report shows it. The rules are in
+# figures.smk.
 
 PSD_FIGURES = ["fig03", "fig04", "fig05", "fig07", "fig08", "fig10", "fig11"]
 SWEEP_FIGURES = ["fig12", "fig13", "fig14", "fig15"]
 ERRATA = "docs/errata.md"
 # the errata page only where docs/ is part of the tree (a copy of the workflow may leave it out)
-ITEMS = FIGURES + ["table3"] + (["errata"] if Path(ERRATA).exists() else [])
+# Fig. 16 (not in the paper): the time-domain simulator (railride.simulate, railride.simcheck)
+# against the frequency-domain chain.
+ITEMS = (
+    FIGURES
+    + ["fig16", "table3"]
+    + (["errata"] if Path(ERRATA).exists() else [])
+    + ["ride_sweeps"]
+)
 # What each item's rule makes (its docstring, `snakemake --list-rules`).
 ITEM_DOCS = {
     **{
         f: f"Fig. {int(f[3:])}: its plotted data and marks (CSV), PNG and PDF."
         for f in FIGURES
     },
+    "fig16": "Fig. 16: time-domain records against the frequency-domain chain (PSD and "
+    "ride index): data (CSV), PNG and PDF.",
+    "ride_sweeps": "The ride index of every point, body variant and coherence model against "
+    "speed (the data Figs. 12-15 select from; railride.replication.figures.ride_sweeps).",
     "table3": "Table 3, the averaging frequencies: CSV, Markdown and HTML.",
     "errata": "The errata page: docs/errata.md as HTML.",
 }
@@ -29,6 +41,7 @@ SECTIONS = {
         "fig11",
     ],
     "Sec. 4.3: ride index against speed": SWEEP_FIGURES,
+    "Beyond the paper: time domain": ["fig16"],
 }
 SECTION_OF = {fig: sec for sec, figs in SECTIONS.items() for fig in figs}
 FILE_LABELS = {
@@ -39,6 +52,7 @@ FILE_LABELS = {
     "paper": "the paper's statements marked (CSV)",
     "averaging": "averaging frequencies marked (CSV)",
     "html": "table (HTML)",
+    "psd": "PSD panel's data (CSV)",
 }
 
 
@@ -52,7 +66,10 @@ def item_outputs(name):
         )
     if name == "errata":
         return dict(html="results/report/errata.html")
-    out = dict(data=f"results/data/{name}.csv")
+    if name == "ride_sweeps":
+        return dict(data=SWEEPS)
+    out = dict(psd="results/data/fig16_psd.csv") if name == "fig16" else {}
+    out["data"] = f"results/data/{name}.csv"
     if name in PSD_FIGURES:
         out["modes"] = f"results/data/{name}_modes.csv"
     if name == "fig05":
@@ -67,6 +84,8 @@ def item_outputs(name):
 
 def reported(name, kind, path):
     """``path`` flagged for the HTML report (category, subcategory, caption, labels)."""
+    if name == "ride_sweeps":
+        return path
     if name == "errata":
         return report(path, caption="../report/errata.rst", category="Errata")
     if name == "table3":
@@ -98,10 +117,10 @@ def items_outputs(names, for_report=False):
 
 def items_inputs(names):
     inputs = dict(lib=LIB_COMPUTE, style=STYLE, plot_lib=LIB_PLOT)
-    if any(n not in SWEEP_FIGURES + ["errata"] for n in names):
+    if any(n != "errata" for n in names):
         inputs.update(VEHICLE_INPUTS)
-    if any(n in SWEEP_FIGURES for n in names):
-        inputs["sweeps"] = SWEEPS
+    if "fig16" in names:
+        inputs["simulate_lib"] = SIMULATE_LIB
     if any(
         "claims" in config.get(n, {}) or "paper_values" in config.get(n, {})
         for n in names
@@ -121,12 +140,19 @@ def items_params(names):
         opts={n: config.get(n, {}) for n in names},
         reading=FIGURES_AT,
     )
-    if any(n in PSD_FIGURES + SWEEP_FIGURES for n in names):
+    if any(n in PSD_FIGURES + SWEEP_FIGURES + ["fig16"] for n in names):
         p["coherence"] = config["coherence"]
-    if any(n in PSD_FIGURES + ["fig09"] for n in names):
+    if any(
+        n in PSD_FIGURES + SWEEP_FIGURES + ["fig09", "fig16", "ride_sweeps"]
+        for n in names
+    ):
         p["spectrum"] = config["spectrum"]
     if any(n in PSD_FIGURES for n in names):
         p.update(grid=config["grid"], psd=config["psd"])
+    if any(n in SWEEP_FIGURES + ["ride_sweeps"] for n in names):
+        # the sweep figures compute the ride sweeps in their own process (once per job)
+        p["opts"]["ride_sweeps"] = FIGURES_RIDE
+        p.update(grid=config["grid"], ride_index=FIGURES_RIDE_INDEX)
     if any(n in SWEEP_FIGURES for n in names):
         p["marks_kmh"] = config["ride"]["marks_kmh"]
     return p
@@ -134,11 +160,12 @@ def items_params(names):
 
 # The default target makes the items in two batch jobs, one process each, so that the
 # interpreter, numpy, pandas, matplotlib and the library are imported twice instead of once per
-# item (the imports were 18 of the 32 CPU-s of the per-item jobs). Balanced for two cores; the
-# ride-index figures wait for the ride sweeps.
+# item (the imports were 18 of the 32 CPU-s of the per-item jobs). Balanced for two cores.
 BATCHES = {
-    "figures_psd": [n for n in ITEMS if n not in SWEEP_FIGURES],
-    "figures_speed": SWEEP_FIGURES,
+    "figures_psd": [
+        n for n in ITEMS if n not in SWEEP_FIGURES + ["fig16", "ride_sweeps"]
+    ],
+    "figures_speed": ["ride_sweeps", *SWEEP_FIGURES, "fig16"],
 }
 BATCH_OF = {name: batch for batch, names in BATCHES.items() for name in names}
 

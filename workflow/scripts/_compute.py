@@ -1,12 +1,12 @@
-"""Compute the tidy data of one figure or table with railride.replication.figures (no plotting).
+"""Compute the tidy data of one item (figure, table, page or the ride sweeps), no plotting.
 
-``compute(sm, name)`` reads the rule's inputs (vehicle, modes, points; ``sweeps`` for Figs.
-12-15; ``claims`` where the paper's statements are marked; ``errata``, the Markdown of the
-errata page) and params (``opts``: name -> that
-figure's slice of the config; ``coherence``, ``spectrum``, ``grid``, ``psd``, ``ride_index``)
-and returns kind -> DataFrame (or str); the rule's output ``{name}_{kind}`` receives it.
-Inputs read by several figures of one job (setup, sweeps, claims, modes) are loaded once.
-"""
+``compute(sm, name)`` reads the rule's inputs (vehicle, modes, points; ``claims`` where the
+paper's statements are marked; ``errata``, the Markdown of the errata page) and params
+(``opts``: name -> that item's slice of the config; ``coherence``, ``spectrum``, ``grid``,
+``psd``, ``ride_index``) and returns kind -> DataFrame (or str); the rule's output
+``{name}_{kind}`` receives it. The data come from railride.replication.figures (Fig. 16 from
+railride.simcheck). Inputs read by several items of one job (setup, claims, modes) are loaded
+once, and the ride sweeps of Figs. 12-15 are computed once."""
 
 import logging
 
@@ -30,16 +30,86 @@ def band(section):
     return (section["f_min_hz"], section["f_max_hz"])
 
 
+def _ride_sweeps(sm, setup):
+    """The ride sweeps of Figs. 12-15 (params ``opts["ride_sweeps"]``, ``ride_index``)."""
+    o = sm.params.opts["ride_sweeps"]
+    s = o["speeds"]
+    speeds = speed_grid(s["min_m_s"], s["max_m_s"], s["step_m_s"], s["include_m_s"])
+    logging.getLogger("railride.workflow").info(
+        "ride sweeps: %d speeds %.6g-%.6g m/s, definition %s",
+        speeds.size,
+        speeds[0],
+        speeds[-1],
+        sm.params.ride_index,
+    )
+    return F.ride_sweeps(setup, speeds, sm.params.ride_index, f_band_hz=band(o))
+
+
+def _fig16(sm, o, coherence) -> dict:
+    """Both frames of Fig. 16 (railride.simcheck), with the inputs' names as columns."""
+    from railride import simcheck
+    from railride.model import build_model
+    from railride.units import kmh_to_m_s
+
+    vehicle, all_points = load_vehicle_points(sm)
+    points = {name: all_points[name] for name in o["points"]}
+    spectrum = load_spectrum(sm)
+    model = build_model(vehicle)
+    fb = band(o)
+    p, q = o["psd"], o["index"]
+    psd = simcheck.psd_check(
+        model,
+        spectrum,
+        points,
+        kmh_to_m_s(p["v_kmh"]),
+        p["record_s"],
+        p["segment_s"],
+        fb,
+        p["f_max_hz"],
+        o["seed"],
+        coherence,
+    )
+    index = simcheck.index_check(
+        model,
+        spectrum,
+        points,
+        kmh_to_m_s(q["speeds_kmh"]),
+        kmh_to_m_s(q["step_kmh"]),
+        q["record_s"],
+        fb,
+        o["seed"],
+        coherence,
+    )
+    common = dict(body="flexible", coherence=coherence, spectrum=spectrum.name, seed=o["seed"])
+    for frame in (psd, index):
+        for key, value in reversed(list(common.items())):
+            frame.insert(0, key, value)
+    index["definition"], index["unit"] = "wb_rms", "m/s^2"
+    td = index[index.source == "time_domain"]
+    log = logging.getLogger("railride.workflow")
+    log.info(
+        "fig16: %d records; PSD record %g s (%d segments)",
+        len(q["speeds_kmh"]) + 1,
+        p["record_s"],
+        int(psd["n_segments"].iloc[0]),
+    )
+    log.info(
+        "fig16: relative standard error of the index %.3g-%.3g",
+        (td.se / td["index"]).min(),
+        (td.se / td["index"]).max(),
+    )
+    return {"psd": psd, "data": index}
+
+
 def compute(sm, name):
     """The frames (and texts) of figure or table ``name``: kind -> DataFrame or str."""
     o, coh = sm.params.opts[name], sm.params.get("coherence", None)
-    log = logging.getLogger("railride.workflow")
 
     def setup():
         return _once("setup", lambda: load_setup(sm))
 
     def sweeps():
-        return _once("sweeps", lambda: pd.read_csv(sm.input.sweeps))
+        return _once("sweeps", lambda: _ride_sweeps(sm, setup()))
 
     def claims():
         return _once("claims", lambda: pd.read_csv(sm.input.claims, keep_default_na=False))
@@ -57,16 +127,9 @@ def compute(sm, name):
         out["paper"] = F.paper_values(claims(), o["paper_values"])
 
     if name == "ride_sweeps":
-        s = o["speeds"]
-        speeds = speed_grid(s["min_m_s"], s["max_m_s"], s["step_m_s"], s["include_m_s"])
-        log.info(
-            "ride sweeps: %d speeds %.6g-%.6g m/s, definition %s",
-            speeds.size,
-            speeds[0],
-            speeds[-1],
-            sm.params.ride_index,
-        )
-        return {"data": F.ride_sweeps(setup(), speeds, sm.params.ride_index, f_band_hz=band(o))}
+        return {"data": sweeps()}
+    if name == "fig16":
+        return _fig16(sm, o, coh)
     if name in ("fig12", "fig13", "fig15"):
         coherences = list(F.COHERENCES) if name == "fig15" else [coh]
         data = F.select_sweeps(sweeps(), o["points"], ["flexible", "rigid"], coherences)

@@ -48,6 +48,10 @@ def _figure(name, frames, marks):
         return P.ride_variants(data, marks)
     if name == "fig15":
         return P.ride_coherence(data, marks)
+    if name == "fig16":
+        from railride.plots import time_domain_check
+
+        return time_domain_check(data, frames["psd"])
     raise ValueError(f"figure = {name!r}: no plot function")
 
 
