@@ -85,7 +85,9 @@ def psd_check(
         ``welch``, ``analytic``, ``analytic_lo95`` or ``analytic_hi95`` (PSD in
         (m/s^2)^2/Hz).
     """
-    from scipy import stats
+    # the chi-square quantiles through scipy.special (scipy.stats.chi2.ppf is 2 gammaincinv(df/2,
+    # p), the same numbers): importing scipy.stats took ~0.5 s, a tenth of Fig. 16's job
+    from scipy.special import gammaincinv
 
     run = simulate.run_track(
         model,
@@ -104,7 +106,7 @@ def psd_check(
     analytic = output_psd(
         wheel_transfer(model, f, _rows(model, points)), spectrum, v_m_s, coherence
     )
-    lo, hi = stats.chi2.ppf([0.025, 0.975], 2 * k) / (2 * k)
+    lo, hi = 2 * gammaincinv(2 * k / 2, np.array([0.025, 0.975])) / (2 * k)
     frames = []
     for j, name in enumerate(points):
         for source, values in (

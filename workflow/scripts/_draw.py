@@ -55,6 +55,33 @@ def _figure(name, frames, marks):
     raise ValueError(f"figure = {name!r}: no plot function")
 
 
+def share_mathtext_parses() -> None:
+    """Parse each mathtext string (log-axis tick labels, units) once per process and output
+    type, not once per figure and file.
+
+    matplotlib caches a parse per parser object, and every renderer has its own parser, so each
+    figure parsed its tick labels again for the layout, the PNG and the PDF (pyparsing: ~1 s of
+    CPU over the figures of one job). A parse is a pure function of its arguments (string, dpi,
+    font properties, antialiasing, hinting flags) and the renderers only read the result, so
+    sharing it changes no pixel. Without the private method (another matplotlib) nothing changes.
+    """
+    from matplotlib.mathtext import MathTextParser
+
+    parse = getattr(MathTextParser._parse_cached, "__wrapped__", None)
+    if parse is None or getattr(MathTextParser, "_railride_shared", False):
+        return
+    memo: dict = {}
+
+    def parse_shared(self, s, dpi, prop, antialiased, load_glyph_flags):
+        key = (self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
+        if key not in memo:
+            memo[key] = parse(self, s, dpi, prop, antialiased, load_glyph_flags)
+        return memo[key]
+
+    MathTextParser._parse_cached = parse_shared
+    MathTextParser._railride_shared = True
+
+
 def freeze_layout(fig) -> None:
     """Run the figure's layout engine once and remove it (the axes keep their positions)."""
     engine = fig.get_layout_engine()
@@ -73,6 +100,7 @@ def draw(sm, name, frames):
     renderer and with it the text metrics and mathtext already computed (a third of the text
     layouts fewer; the axes move by a fraction of a pixel at most).
     """
+    share_mathtext_parses()
     marks = sm.params.get("marks_kmh", None)
     png, pdf = getattr(sm.output, f"{name}_png"), getattr(sm.output, f"{name}_pdf")
     cpu = [time.process_time()]

@@ -564,11 +564,10 @@ def select_sweeps(
         Naming what is missing, so a figure never silently plots nothing.
     """
     for col, wanted in (("point", points), ("body", bodies), ("coherence", coherences)):
-        missing = sorted(set(wanted) - set(sweeps[col]))
+        have = set(sweeps[col].unique())  # not set(column): that iterates in Python
+        missing = sorted(set(wanted) - have)
         if missing:
-            raise ValueError(
-                f"{col} = {missing}: not in the ride sweeps (have {sorted(set(sweeps[col]))})"
-            )
+            raise ValueError(f"{col} = {missing}: not in the ride sweeps (have {sorted(have)})")
     keep = (
         sweeps["point"].isin(points)
         & sweeps["body"].isin(bodies)
