@@ -447,9 +447,12 @@ def save_figure(fig: Figure, paths: Iterable[str | os.PathLike]) -> list[Path]:
             "pdf": {"CreationDate": None, "Creator": None, "Producer": None},
             "png": {"Software": None},
         }.get(fmt, {})
+        # zlib level 1 for PNG: the same pixels, files ~10 % larger, the compression ~40 %
+        # faster (at the default level 6 it was a tenth of a figure's drawing time)
+        extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}
 
-        def fill(tmp: str, fmt=fmt, metadata=metadata) -> None:
-            fig.savefig(tmp, format=fmt, metadata=metadata)
+        def fill(tmp: str, fmt=fmt, metadata=metadata, extra=extra) -> None:
+            fig.savefig(tmp, format=fmt, metadata=metadata, **extra)
 
         out.append(write_atomic(path, fill))
     return out
