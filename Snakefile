@@ -1,6 +1,6 @@
 # railride: replication of the Shinkansen series-100 car-body flexibility / ride comfort study.
 #
-#   .venv/bin/snakemake --cores 2            # everything (figures 3-15, Table 3, validation)
+#   .venv/bin/snakemake --cores 2            # everything (figures 3-16, Table 3, validation)
 #   .venv/bin/snakemake --cores 2 fig13      # one figure (results/figures/fig13.png/.pdf)
 #   .venv/bin/snakemake --report results/report.html   # opens on workflow/report/workflow.rst
 #   .venv/bin/snakemake --cores 2 study_damping   # design studies: README "Design studies"

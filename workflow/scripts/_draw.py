@@ -82,6 +82,30 @@ def share_mathtext_parses() -> None:
     MathTextParser._railride_shared = True
 
 
+def share_text_metrics() -> None:
+    """Measure each text (string, font, renderer kind, dpi) once per process, not once per
+    figure: matplotlib caches the measures per renderer, and every figure has its own (~600
+    measures per job, most of them tick labels and axis labels that recur from figure to
+    figure). The measure is a pure function of the key (the hinting settings are in it too)."""
+    import matplotlib.text as mtext
+
+    measure = getattr(mtext, "_get_text_metrics_with_cache", None)
+    if measure is None or getattr(mtext, "_railride_shared", False):
+        return
+    memo: dict = {}
+    rc = matplotlib.rcParams
+
+    def measure_shared(renderer, text, fontprop, ismath, dpi):
+        key = (type(renderer), getattr(renderer, "dpi", None), text, fontprop.copy(), ismath)
+        key += (dpi, rc["text.hinting"], rc["text.hinting_factor"], rc["text.antialiased"])
+        if key not in memo:
+            memo[key] = measure(renderer, text, fontprop, ismath, dpi)
+        return memo[key]
+
+    mtext._get_text_metrics_with_cache = measure_shared
+    mtext._railride_shared = True
+
+
 def freeze_layout(fig) -> None:
     """Run the figure's layout engine once and remove it (the axes keep their positions)."""
     engine = fig.get_layout_engine()
@@ -101,6 +125,7 @@ def draw(sm, name, frames):
     layouts fewer; the axes move by a fraction of a pixel at most).
     """
     share_mathtext_parses()
+    share_text_metrics()
     marks = sm.params.get("marks_kmh", None)
     png, pdf = getattr(sm.output, f"{name}_png"), getattr(sm.output, f"{name}_pdf")
     cpu = [time.process_time()]
