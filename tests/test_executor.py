@@ -191,4 +191,5 @@ def test_replication_untouched_and_default_target_plans_no_study(tree, replicati
     for rule in ("study_", "sensitivity", "floor_map", "charts"):
         assert f"rule {rule}" not in text, rule
     assert "rule table3" not in text  # built before the studies and still up to date
-    assert "rule fig09" in text  # (the dry run does plan the rest: one rule per figure)
+    # (the dry run does plan the rest: the figure batches of the default target)
+    assert "rule figures_psd" in text
