@@ -1,6 +1,6 @@
 # railride: replication of the Shinkansen series-100 car-body flexibility / ride comfort study.
 #
-#   .venv/bin/snakemake --cores 2            # everything (figures 3-15, Table 3, validation)
+#   .venv/bin/snakemake --cores 2            # everything (figures 3-16, Table 3, validation)
 #   .venv/bin/snakemake --cores 2 fig13      # one figure (results/figures/fig13.png/.pdf)
 #   .venv/bin/snakemake --report results/report.html   # opens on workflow/report/workflow.rst
 #   .venv/bin/snakemake --cores 2 study_damping   # design studies: README "Design studies"
@@ -28,7 +28,6 @@ include: "workflow/rules/items.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/readings.smk"
 include: "workflow/rules/validation.smk"
-include: "workflow/rules/timedomain.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/studies.smk"  # separate targets (README "Design studies")
 
@@ -38,6 +37,5 @@ rule all:
     default_target: True
     input:
         ALL_TARGETS,
-        FIG16_TARGETS,
         rules.readings.output,
         "results/validation.html",

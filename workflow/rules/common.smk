@@ -1,5 +1,6 @@
 # Shared definitions: input files, library sources, target lists; the config checks.
 
+import os
 import sys
 from pathlib import Path
 
@@ -62,6 +63,9 @@ LIB_COMPUTE = [
         "units",
         "replication/figures",
     )
+]
+SIMULATE_LIB = [
+    f"src/railride/{m}.py" for m in ("simulate", "simulate_modal", "simcheck")
 ]
 LIB_PLOT = ["src/railride/plots.py", "src/railride/replication/plots.py"]
 LIB_REPORT = ["src/railride/report.py", "src/railride/replication/report.py"]
