@@ -18,13 +18,16 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from . import budget
 from ._checks import ParameterError
 from ._checks import parse_speeds_kmh as _parse_speeds
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "ISHIGAMI",
@@ -403,6 +406,8 @@ def design(ranges: Sequence[ParameterRange], n: int, seed: int = 0) -> pd.DataFr
         blocks.append((f"AB{i}", ab))
     frames = []
     for label, values in blocks:
+        import pandas as pd  # here: loading and checking a sheet needs no pandas
+
         f = pd.DataFrame(values, columns=[r.name for r in ranges])
         f.insert(0, "sample", np.arange(n))
         f.insert(0, "block", label)
@@ -540,6 +545,8 @@ def indices(
             rows.append(
                 (o, name, first[o, i], fl[o, i], fh[o, i], total[o, i], tl[o, i], th[o, i], n)
             )
+    import pandas as pd  # here: loading and checking a sheet needs no pandas
+
     return pd.DataFrame(
         rows,
         columns=[

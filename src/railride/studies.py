@@ -41,9 +41,9 @@ import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from . import track as trk
 from ._checks import parse_speeds_kmh as _parse_speeds
@@ -60,6 +60,9 @@ from .parameters import (
 from .response import band_integrals_by_coherence, wheel_transfer
 from .ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_index_weight, ride_sweep
 from .units import KMH_PER_M_S
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "DEFAULTS",
@@ -701,4 +704,6 @@ class Evaluator:
             for ic, coh in enumerate(self.coherences):
                 for iv, v in enumerate(v_kmh):
                     out.append((scen, coh, v, names[where[ic, iv]], best[ic, iv]))
+        import pandas as pd  # here: loading and checking a sheet needs no pandas
+
         return pd.DataFrame(out, columns=["scenario", "coherence", "v_kmh", "point", "index"])
