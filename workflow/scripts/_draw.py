@@ -7,9 +7,12 @@ Figure. Params: ``marks_kmh`` (speeds marked on Figs. 12-15). Frames: ``data`` (
 """
 
 import logging
+import time
 
 import matplotlib
+import numpy as np
 from _common import mark_reading, save_figure
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from railride.replication import plots as P
 
@@ -45,7 +48,62 @@ def _figure(name, frames, marks):
         return P.ride_variants(data, marks)
     if name == "fig15":
         return P.ride_coherence(data, marks)
+    if name == "fig16":
+        from railride.plots import time_domain_check
+
+        return time_domain_check(data, frames["psd"])
     raise ValueError(f"figure = {name!r}: no plot function")
+
+
+def share_mathtext_parses() -> None:
+    """Parse each mathtext string (log-axis tick labels, units) once per process and output
+    type, not once per figure and file.
+
+    matplotlib caches a parse per parser object, and every renderer has its own parser, so each
+    figure parsed its tick labels again for the layout, the PNG and the PDF (pyparsing: ~1 s of
+    CPU over the figures of one job). A parse is a pure function of its arguments (string, dpi,
+    font properties, antialiasing, hinting flags) and the renderers only read the result, so
+    sharing it changes no pixel. Without the private method (another matplotlib) nothing changes.
+    """
+    from matplotlib.mathtext import MathTextParser
+
+    parse = getattr(MathTextParser._parse_cached, "__wrapped__", None)
+    if parse is None or getattr(MathTextParser, "_railride_shared", False):
+        return
+    memo: dict = {}
+
+    def parse_shared(self, s, dpi, prop, antialiased, load_glyph_flags):
+        key = (self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
+        if key not in memo:
+            memo[key] = parse(self, s, dpi, prop, antialiased, load_glyph_flags)
+        return memo[key]
+
+    MathTextParser._parse_cached = parse_shared
+    MathTextParser._railride_shared = True
+
+
+def share_text_metrics() -> None:
+    """Measure each text (string, font, renderer kind, dpi) once per process, not once per
+    figure: matplotlib caches the measures per renderer, and every figure has its own (~600
+    measures per job, most of them tick labels and axis labels that recur from figure to
+    figure). The measure is a pure function of the key (the hinting settings are in it too)."""
+    import matplotlib.text as mtext
+
+    measure = getattr(mtext, "_get_text_metrics_with_cache", None)
+    if measure is None or getattr(mtext, "_railride_shared", False):
+        return
+    memo: dict = {}
+    rc = matplotlib.rcParams
+
+    def measure_shared(renderer, text, fontprop, ismath, dpi):
+        key = (type(renderer), getattr(renderer, "dpi", None), text, fontprop.copy(), ismath)
+        key += (dpi, rc["text.hinting"], rc["text.hinting_factor"], rc["text.antialiased"])
+        if key not in memo:
+            memo[key] = measure(renderer, text, fontprop, ismath, dpi)
+        return memo[key]
+
+    mtext._get_text_metrics_with_cache = measure_shared
+    mtext._railride_shared = True
 
 
 def freeze_layout(fig) -> None:
@@ -62,12 +120,32 @@ def draw(sm, name, frames):
     The layout (constrained) is computed once, before saving, and then frozen: both files get
     the same layout, and neither save lays the figure out again (savefig runs an extra
     complete draw for a figure with a layout engine; freezing saved ~25 % of the drawing).
+    The layout is made on the Agg canvas at the PNG's dpi, so that the PNG save reuses its
+    renderer and with it the text metrics and mathtext already computed (a third of the text
+    layouts fewer; the axes move by a fraction of a pixel at most).
     """
+    share_mathtext_parses()
+    share_text_metrics()
     marks = sm.params.get("marks_kmh", None)
     png, pdf = getattr(sm.output, f"{name}_png"), getattr(sm.output, f"{name}_pdf")
+    cpu = [time.process_time()]
     with matplotlib.rc_context(fname=sm.input.style):
         fig = _figure(name, frames, marks)
+        FigureCanvasAgg(fig)
+        fig.set_dpi(matplotlib.rcParams["savefig.dpi"])
+        cpu.append(time.process_time())
         freeze_layout(fig)
         mark_reading(fig, sm)
-        save_figure(fig, [png, pdf])
-    logging.getLogger("railride.workflow").info("%s: wrote %s, %s", name, png, pdf)
+        cpu.append(time.process_time())
+        save_figure(fig, [png])
+        cpu.append(time.process_time())
+        save_figure(fig, [pdf])
+        cpu.append(time.process_time())
+    d = np.diff(cpu)
+    logging.getLogger("railride.workflow").info(
+        "%s: wrote %s, %s (CPU s: figure %.2f, layout %.2f, PNG %.2f, PDF %.2f)",
+        name,
+        png,
+        pdf,
+        *d,
+    )
