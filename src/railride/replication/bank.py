@@ -128,9 +128,11 @@ def component_integrals(
     q = np.asarray(weights, float) * np.asarray(grid.weights, float)[:, None]  # (Nf, Nk)
     n_sc = 2 * len(spectra)
     # One set of rows for every model and channel: G = sum_w (a + jb)(cos - j sin), so
-    # Re G = [a, b].[cos, sin] and Im G = [b, -a].[cos, sin]; rows of zero response are left out.
-    re_rows: list[np.ndarray] = []
-    im_rows: list[np.ndarray] = []
+    # Re G = [a, b].[cos, sin] and Im G = [b, -a].[cos, sin]; rows of zero response are left
+    # out, and a row equal to another to the bit (the roll of a car body without torsion is
+    # the same at every x; shared parts of two models) is computed once.
+    unique: dict[bytes, int] = {}
+    row_list: list[np.ndarray] = []
     slots: list[tuple[int, int, int]] = []
     rows_i: list[int] = []
     rows_j: list[int] = []
@@ -138,25 +140,36 @@ def component_integrals(
         for c, h in enumerate((wt.common, wt.diff)):
             scale = np.abs(h).max()
             active = [o for o in range(h.shape[1]) if np.abs(h[:, o]).max() > 1e-9 * scale]
-            first = sum(r.shape[1] for r in re_rows)
-            hh = h[:, active]  # (Nf, na, Nw)
-            re_rows.append(np.concatenate([hh.real, hh.imag], axis=2))
-            im_rows.append(np.concatenate([hh.imag, -hh.real], axis=2))
+            at = {}
+            for o in active:
+                ho = np.ascontiguousarray(h[:, o])  # (Nf, Nw)
+                at[o] = unique.setdefault(ho.tobytes(), len(unique))
+                if at[o] == len(row_list):
+                    row_list.append(ho)
             for k, (i, j) in enumerate(pairs):
-                if i in active and j in active:
+                if i in at and j in at:
                     slots.append((m, c, k))
-                    rows_i.append(first + active.index(i))
-                    rows_j.append(first + active.index(j))
-    n_rows = sum(r.shape[1] for r in re_rows)
+                    rows_i.append(at[i])
+                    rows_j.append(at[j])
+    n_rows = len(row_list)
+    if n_rows == 0:  # no response at all
+        return [np.zeros((speeds.size, 2, len(pairs), n_sc, q.shape[1])) for _ in wts]
+    hh = np.stack(row_list, axis=1)  # (Nf, n_rows, Nw)
+    re_rows = np.concatenate([hh.real, hh.imag], axis=2)
+    im_rows = np.concatenate([hh.imag, -hh.real], axis=2)
     # (Nf, 2 Nw, 2 n_rows): the real-part rows, then the imaginary-part rows
-    rows = np.ascontiguousarray(np.concatenate(re_rows + im_rows, axis=1).transpose(0, 2, 1))
+    rows = np.ascontiguousarray(np.concatenate([re_rows, im_rows], axis=1).transpose(0, 2, 1))
     ii, jj = np.array(rows_i, dtype=int), np.array(rows_j, dtype=int)
     res = np.empty((speeds.size, len(slots), n_sc, q.shape[1]))
     cross = np.flatnonzero(ii != jj)  # pairs of two rows (none for a left-right symmetric car)
+    ci, cj = ii[cross], jj[cross]
     # one set of work arrays for every full block (the last, shorter one allocates its own):
-    # the block's arrays are ~100 MB, and allocating them afresh per block cost page faults
-    g_buf = np.empty((f.size, block, 2 * n_rows))
-    sq_buf, tmp_buf = np.empty((f.size, block, n_rows)), np.empty((f.size, block, n_rows))
+    # the squares of a block are ~20 MB; the responses G are made a slab of frequencies at a
+    # time (a few MB, in cache) and squared at once, instead of written out whole and read back
+    slab = 128
+    g_buf = np.empty((slab, block, 2 * n_rows))
+    t_buf = np.empty((slab, block, n_rows))
+    sq_full = np.empty((f.size, block, n_rows))
     for start in range(0, speeds.size, block):
         v = speeds[start : start + block]
         theta = w[:, None, None] * (tau0[None, None, :] / v[None, :, None])  # (Nf, nv, Nw)
@@ -168,12 +181,16 @@ def component_integrals(
         rhs = (s[..., :, None] * q[None, :, None, :]).reshape(
             v.size, f.size, -1
         )  # (nv, Nf, n_sc Nk)
-        full = v.size == block
-        g = np.matmul(cs, rows, out=g_buf if full else None)  # (Nf, nv, 2 n_rows)
-        gr, gi = g[..., :n_rows], g[..., n_rows:]
-        sq = np.multiply(gr, gr, out=sq_buf if full else None)  # |G|^2 of every row
-        sq += np.multiply(gi, gi, out=tmp_buf if full else None)
-        two = gr[..., ii[cross]] * gr[..., jj[cross]] + gi[..., ii[cross]] * gi[..., jj[cross]]
+        sq = sq_full[:, : v.size]  # |G|^2 of every row, (Nf, nv, n_rows)
+        two = np.empty((f.size, v.size, cross.size))
+        for f0 in range(0, f.size, slab):
+            f1 = min(f0 + slab, f.size)
+            g = np.matmul(cs[f0:f1], rows[f0:f1], out=g_buf[: f1 - f0, : v.size])
+            gr, gi = g[..., :n_rows], g[..., n_rows:]
+            np.multiply(gr, gr, out=sq[f0:f1])
+            sq[f0:f1] += np.multiply(gi, gi, out=t_buf[: f1 - f0, : v.size])
+            if cross.size:
+                two[f0:f1] = gr[..., ci] * gr[..., cj] + gi[..., ci] * gi[..., cj]
         for k in range(v.size):
             diag = (sq[:, k, :].T @ rhs[k]).reshape(n_rows, n_sc, -1)
             res[start + k] = diag[ii]
@@ -253,6 +270,7 @@ class Bank:
         )
         self._readings = list(readings) if readings is not None else None
         self._cache: dict = {}
+        self._x_index: dict[float, int] = {}
         self._models: dict[bytes, object] = {}
         self.counts = {"models": 0, "frequency_responses": 0, "sweep_evaluations": 0}
 
@@ -473,10 +491,14 @@ class Bank:
         ValueError
             If ``x_m`` is not one of the bank's positions (to 1e-9 m).
         """
+        got = self._x_index.get(x_m)
+        if got is not None:
+            return got
         d = np.abs(np.asarray(self.xs) - x_m)
         i = int(np.argmin(d))
         if d[i] > 1e-9:
             raise ValueError(f"x_m = {x_m!r}: not among the bank's positions {self.xs}")
+        self._x_index[x_m] = i
         return i
 
     # ------------------------------------------------------------ spectra

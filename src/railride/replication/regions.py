@@ -97,7 +97,7 @@ def joint_y_scan(
         Tidy: the factor levels (``y_side_m`` empty), ``y_m``, ``id``, ``value``, ``pass``,
         ``error``.
     """
-    from .lanes import _fmt, evaluate_lanes, lane_claims
+    from .lanes import _fmt, evaluate_lanes, evaluate_psd_lanes, lane_claims, psd_lane_claims
     from .scan import ReadingContext, _claim_list  # the scan's own context and claim list
 
     readings = all_readings() if readings is None else list(readings)
@@ -113,45 +113,72 @@ def joint_y_scan(
             & scan_frame["speed_step_m_s"].isin(steps)
             & scan_frame["y_side_m"].astype(float).isin(ys)
         ]
-        for rec in part.to_dict("records"):
-            cid = rec["id"]
-            key = (cid, float(rec["y_side_m"])) + tuple(
-                rec[f] for f in deps[cid] if f != "y_side_m"
+        at_level = {f: part[f].tolist() for f in FACTORS}
+        # per claim, the factors of its key besides y
+        at = {cid: [f for f in deps[cid] if f != "y_side_m"] for cid in set(part["id"])}
+        for k, (cid, y, value, ok, err) in enumerate(
+            zip(
+                part["id"].tolist(),
+                at_level["y_side_m"],
+                part["value"].tolist(),
+                part["pass"].tolist(),
+                part["error"].tolist(),
             )
-            cache[key] = (rec["value"], bool(rec["pass"]), float(rec["error"]))
+        ):
+            key = (cid, float(y)) + tuple(at_level[f][k] for f in at[cid])
+            cache[key] = (value, bool(ok), float(err))
     # the claims that read only sweeps: every (combination, y) not taken from the level scan
-    # at once, per speed grid (evaluate_lanes); the others one combination and y at a time
-    lane_items = lane_claims(items)
-    lane_ids = {it[0] for it in lane_items}
+    # at once, per speed grid (evaluate_lanes); those that read only PSDs once per distinct
+    # key, at once (evaluate_psd_lanes); the others one combination and y at a time
+    lane_items, psd_items = lane_claims(items), psd_lane_claims(items)
+    lane_ids, psd_ids = [it[0] for it in lane_items], [it[0] for it in psd_items]
     bases: dict[Reading, ReadingContext] = {}
     todo: dict[bytes, list[tuple[ReadingContext, list[tuple]]]] = {}
+    psd_todo: list[tuple[ReadingContext, list[tuple]]] = []
+    pending: set[tuple] = set()  # PSD keys shared by combinations: each computed once
+
     for r in combos:
         levels = r.as_dict()
+        suffix = {
+            cid: tuple(levels[f] for f in deps[cid] if f != "y_side_m")
+            for cid in lane_ids + psd_ids
+        }
         for y in y_values_m:
-            keys = [
-                (cid, float(y)) + tuple(levels[f] for f in deps[cid] if f != "y_side_m")
-                for cid in lane_ids
+            fy = float(y)
+            keys = [k for k in ((c, fy) + suffix[c] for c in lane_ids) if k not in cache]
+            psd_keys = [
+                k
+                for k in ((c, fy) + suffix[c] for c in psd_ids)
+                if k not in cache and k not in pending
             ]
-            keys = [k for k in keys if k not in cache]
-            if keys:
+            pending.update(psd_keys)
+            if keys or psd_keys:
                 if r not in bases:
                     bases[r] = ReadingContext(bank, r)
                 at_y = bases[r].at_side_wall_y(float(y))
-                todo.setdefault(at_y._speeds.tobytes(), []).append((at_y, keys))
-    for group in todo.values():
+                if keys:
+                    todo.setdefault(at_y._speeds.tobytes(), []).append((at_y, keys))
+                if psd_keys:
+                    psd_todo.append((at_y, psd_keys))
+    groups = [(evaluate_lanes, lane_items, group) for group in todo.values()]
+    if psd_todo:
+        groups.append((evaluate_psd_lanes, psd_items, psd_todo))
+    for evaluate, group_items, group in groups:
         need = {k[0] for _, keys in group for k in keys}
-        res = evaluate_lanes([c for c, _ in group], [it for it in lane_items if it[0] in need])
+        res = evaluate([c for c, _ in group], [it for it in group_items if it[0] in need])
         for j, (_, keys) in enumerate(group):
             for key in keys:
                 lane_fmt, lane_ok, lane_err, _ = res[key[0]]
                 cache[key] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
     cols: dict[str, list] = {k: [] for k in [*others, "y_m", "id", "value", "pass", "error"]}
+    item_ids = [it[0] for it in items]
     for r in combos:
         levels = r.as_dict()
         suffix = {it[0]: tuple(levels[f] for f in deps[it[0]] if f != "y_side_m") for it in items}
         other_levels = [(cols[f], levels[f]) for f in others]
         for y in y_values_m:
             ctx: ReadingContext | None = None  # one context per combination and y
+            got = []
             for cid, fn, ref, op, tol in items:
                 key = (cid, float(y)) + suffix[cid]
                 if key not in cache:
@@ -161,14 +188,13 @@ def joint_y_scan(
                     value = fn(ctx)
                     ok, err = judge(value, ref, op, tol)
                     cache[key] = (_fmt(value), ok, err)
-                v, ok, err = cache[key]
-                for col, level in other_levels:
-                    col.append(level)
-                cols["y_m"].append(float(y))
-                cols["id"].append(cid)
-                cols["value"].append(v)
-                cols["pass"].append(ok)
-                cols["error"].append(err)
+                got.append(cache[key])
+            for col, level in other_levels:
+                col.extend([level] * len(items))
+            cols["y_m"].extend([float(y)] * len(items))
+            cols["id"].extend(item_ids)
+            for j, c in enumerate(("value", "pass", "error")):
+                cols[c].extend([g[j] for g in got])
     return pd.DataFrame(cols)
 
 
@@ -301,7 +327,7 @@ def classify(
                     # a factor the y grid did not cover at every level says nothing
                     if f == "y_side_m" or (len(passing) and jpart[f].nunique() < len(names)):
                         continue
-                    got = set(passing[f]) | set(lv_pass[f])
+                    got = set(passing[f].unique()) | set(lv_pass[f].unique())
                     if len(got) < len(names):
                         need.append(f"{f} in {{{', '.join(x for x in names if x in got)}}}")
                 necessary = "; ".join(need)

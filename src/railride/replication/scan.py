@@ -36,7 +36,16 @@ from ..parameters import FloorPoint, Vehicle
 from .bank import Bank
 from .claims import judge, load_claims, paper_values
 from .context import V_PSD, ClaimContext
-from .lanes import LaneContext, _fmt, evaluate_lanes, lane_claims  # noqa: F401
+from .lanes import (  # noqa: F401
+    LaneContext,
+    _fmt,
+    evaluate_lanes,
+    evaluate_psd_lanes,
+    lane_claims,
+    prefetch_sweep_parts,
+    psd_lane_claims,
+    psd_lanes_at_levels,
+)
 from .measures import METHODS
 from .readings import (
     DEFAULT_READING,
@@ -121,15 +130,27 @@ class ReadingContext(ClaimContext):
         self.bank = bank
         self.reading = reading
         self._vehicle = bank.reading_vehicle(reading)
-        self._points = reading_points(bank.points, bank.vehicle.L, reading)
-        self._spectrum = reading_spectrum(reading)
-        step = float(reading.value("speed_step_m_s"))
-        wanted = _speeds(step) if speeds_m_s is None else np.asarray(speeds_m_s, float)
-        iv = np.clip(np.searchsorted(bank.speeds_m_s, wanted), 0, bank.speeds_m_s.size - 1)
-        if not np.allclose(bank.speeds_m_s[iv], wanted, rtol=0, atol=1e-9):
-            raise ValueError("speeds_m_s: every speed must be one of the bank's speeds")
-        self._iv = iv
-        self._speeds = bank.speeds_m_s[iv]
+        key = ("reading_points", reading.direction, reading.y_side_m)
+        if key not in bank._cache:  # one object per distinct set of points
+            bank._cache[key] = reading_points(bank.points, bank.vehicle.L, reading)
+        self._points = bank._cache[key]
+        skey = ("reading_spectrum", reading.amplitude, reading.cross_level)
+        if skey not in bank._cache:
+            bank._cache[skey] = reading_spectrum(reading)
+        self._spectrum = bank._cache[skey]
+        vkey = ("reading_speeds", reading.speed_step_m_s)
+        if speeds_m_s is not None or vkey not in bank._cache:
+            step = float(reading.value("speed_step_m_s"))
+            wanted = _speeds(step) if speeds_m_s is None else np.asarray(speeds_m_s, float)
+            iv = np.clip(np.searchsorted(bank.speeds_m_s, wanted), 0, bank.speeds_m_s.size - 1)
+            if not np.allclose(bank.speeds_m_s[iv], wanted, rtol=0, atol=1e-9):
+                raise ValueError("speeds_m_s: every speed must be one of the bank's speeds")
+            if speeds_m_s is not None:
+                self._iv, self._speeds = iv, bank.speeds_m_s[iv]
+            else:  # one pair of arrays per speed step (never written to)
+                bank._cache[vkey] = (iv, bank.speeds_m_s[iv])
+        if speeds_m_s is None:
+            self._iv, self._speeds = bank._cache[vkey]
         self._shape, self._av, self._ac = _amplitudes(reading)
         name, variant, band, transform = reading.value("ride_index")
         self._weight = bank.weight_specs.index((name, variant, band))
@@ -148,7 +169,7 @@ class ReadingContext(ClaimContext):
     def points(self) -> dict[str, FloorPoint]:
         """The reading's floor points (side-wall y, mirrored if trailing)."""
         self.touched.add("points")
-        return self._points
+        return dict(self._points)  # the dict is shared with other contexts: a copy
 
     def set_side_wall_y(self, y_m: float) -> None:
         """Put the side-wall points at ``|y| = y_m`` instead of the reading's level.
@@ -159,11 +180,16 @@ class ReadingContext(ClaimContext):
             Lateral position of the side-wall points, m (the sign of each point kept).
         """
         y_m = check_number("y_m", y_m, 0.0, self._vehicle.width / 2, "m")
+        # one object for every context of the bank whose points and y are these
+        r = self.reading
+        key = ("points_at_y", r.direction, r.y_side_m, self._y_override, float(y_m))
+        if key not in self.bank._cache:
+            self.bank._cache[key] = {
+                k: replace(p, y_m=math.copysign(float(y_m), p.y_m)) if p.y_m != 0 else p
+                for k, p in self._points.items()
+            }
+        self._points = self.bank._cache[key]
         self._y_override = y_m
-        self._points = {
-            k: replace(p, y_m=math.copysign(float(y_m), p.y_m)) if p.y_m != 0 else p
-            for k, p in self._points.items()
-        }
         self._cache.clear()
 
     @property
@@ -243,19 +269,7 @@ class ReadingContext(ClaimContext):
         """
         src = "rigid" if body == "rigid_no_roll" else body
         names, xi, y = self._point_arrays(body)
-        # the y-free part, shared by every reading and side-wall y with the same model,
-        # speeds, points' x, weighting and spectrum scaling
-        qkey = (
-            "q",
-            id(self._vehicle),
-            src,
-            self._weight,
-            self._iv.tobytes(),
-            tuple(xi),
-            self._shape,
-            self._av,
-            self._ac,
-        )
+        qkey = self._qkey(src, xi)
         q = self.bank._cache.get(qkey)
         if q is None:
             comps = self.bank.sweeps(self._vehicle, src)
@@ -264,6 +278,16 @@ class ReadingContext(ClaimContext):
             q = np.tensordot(c, mix, axes=([1, 4], [1, 2]))  # (nv, point, 3, m)
             self.bank._cache[qkey] = q
         return names, q, y, self._sqrt
+
+    def _qkey(self, src: str, xi: list[int]) -> tuple:
+        # the y-free part of sweep_parts, shared by every reading and side-wall y with the
+        # same model, speeds, points' x, weighting and spectrum scaling
+        iv = self._cache.get("iv") or self._cache.setdefault("iv", self._iv.tobytes())
+        return ("q", id(self._vehicle), src, self._weight, iv, tuple(xi), *self._spectrum_key)
+
+    @property
+    def _spectrum_key(self) -> tuple:
+        return (self._shape, self._av, self._ac)
 
     def at_side_wall_y(self, y_m: float) -> ReadingContext:
         """A copy of this context with the side-wall points at ``|y| = y_m`` (its own caches).
@@ -504,26 +528,26 @@ def scan(
             for j, k in enumerate(ks):
                 got[k] = (lane_fmt[j], bool(lane_ok[j]), float(lane_err[j]))
             memo.evaluations += len(ks)
+    psd_lanes_at_levels(readings, contexts, items, memo, lanes, _DEPENDS)
     rest = [it for it in items if it[0] not in lanes]
     cols: dict[str, list] = {
         k: [] for k in [*FACTORS, "reading", "id", "role", "value", "pass", "error"]
     }
+    roles = [role[cid] for cid in order]
+    n = len(order)
     for k, (r, ctx) in enumerate(zip(readings, contexts)):
-        rows = {row["id"]: row for row in evaluate_reading(bank, r, rest, memo, ctx)}
-        for cid in order:
-            if cid in lanes:
-                value, ok, err = lanes[cid][k]
-            else:
-                row = rows[cid]
-                value, ok, err = row["value"], row["pass"], row["error"]
-            for f, lv in zip(FACTORS, r):
-                cols[f].append(lv)
-            cols["reading"].append(k)
-            cols["id"].append(cid)
-            cols["role"].append(role[cid])
-            cols["value"].append(value)
-            cols["pass"].append(ok)
-            cols["error"].append(err)
+        rows = {
+            row["id"]: (row["value"], row["pass"], row["error"])
+            for row in evaluate_reading(bank, r, rest, memo, ctx)
+        }
+        values = [lanes[cid][k] if cid in lanes else rows[cid] for cid in order]
+        for f, lv in zip(FACTORS, r):
+            cols[f].extend([lv] * n)
+        cols["reading"].extend([k] * n)
+        cols["id"].extend(order)
+        cols["role"].extend(roles)
+        for j, name in enumerate(("value", "pass", "error")):
+            cols[name].extend([v[j] for v in values])
         if progress is not None:
             progress(k + 1, len(readings))
     return pd.DataFrame(cols)
@@ -594,7 +618,7 @@ def verdict_classes(scan_frame: pd.DataFrame) -> pd.DataFrame:
             passing = part[ok]
             need = {}
             for f, names in FACTORS.items():
-                levels = sorted(set(passing[f]), key=names.index)
+                levels = sorted(set(passing[f].unique()), key=names.index)
                 if len(levels) < part[f].nunique():  # levels the scan has, not all declared
                     need[f] = levels
             necessary = "; ".join(f"{f} in {{{', '.join(v)}}}" for f, v in need.items())
@@ -679,6 +703,7 @@ def y_scan(
     base = ReadingContext(bank, reading)
     ctxs = [base.at_side_wall_y(float(y)) for y in ys]
     lanes = evaluate_lanes(ctxs, lane_claims(moving))  # sweep claims: every y at once
+    lanes.update(evaluate_psd_lanes(ctxs, psd_lane_claims(moving)))  # PSD claims too
     recs = []
     rest = [it for it in moving if it[0] not in lanes]
     for k, (y, ctx) in enumerate(zip(ys, ctxs)):
@@ -697,13 +722,14 @@ def y_scan(
     return pd.DataFrame(recs)[["y_m", "id", "role", "value", "pass", "error"]]
 
 
-def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
+def scan_matrix(scan_frame: pd.DataFrame, scores_frame: pd.DataFrame | None = None) -> pd.DataFrame:
     """The data of the scan figure: one row per (claim, reading) with the reading's rank by
     independent claims passed (:func:`scores`), whether it is in the identified set, its
     column in the figure (the identified set first in the rule's order, so column 1 is the
     default, then the other readings by rank) and the claim's position in the table:
-    ``id, role, claim_order, reading, rank, identified, column, pass``."""
-    sc = scores(scan_frame)
+    ``id, role, claim_order, reading, rank, identified, column, pass``; ``scores_frame``:
+    :func:`scores` of ``scan_frame`` if already computed."""
+    sc = scores(scan_frame) if scores_frame is None else scores_frame
     first = identified_set(sc)["reading"].tolist()
     rest = sc.loc[~sc["identified"], "reading"].tolist()  # already in rank order
     column = {r: k + 1 for k, r in enumerate(first + rest)}
@@ -716,14 +742,18 @@ def scan_matrix(scan_frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def check_against_table(
-    scan_frame: pd.DataFrame, claims: pd.DataFrame, classes: pd.DataFrame | None = None
+    scan_frame: pd.DataFrame,
+    claims: pd.DataFrame,
+    classes: pd.DataFrame | None = None,
+    scores_frame: pd.DataFrame | None = None,
 ) -> list[str]:
     """Disagreements between the scan and what the repository states: the default reading
     (:data:`DEFAULT_READING`), the claims' ``verdict`` class (over the declared ranges when
     ``classes``, :func:`railride.replication.regions.classify`, is given; else over the levels)
-    and their ``expected`` outcome at the default reading. Empty when everything agrees."""
+    and their ``expected`` outcome at the default reading (``scores_frame``: :func:`scores`
+    of ``scan_frame`` if already computed). Empty when everything agrees."""
     problems = []
-    chosen, info = choose_default(scan_frame)
+    chosen, info = choose_default(scan_frame, scores_frame)
     if chosen is None:
         problems.append(
             f"the identified set is empty: no reading of {info['readings']} reproduces every "
