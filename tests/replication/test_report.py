@@ -142,12 +142,14 @@ def tree(tmp_path_factory):
 
 
 def test_one_figure_target_runs_only_what_the_figure_needs(tree):
-    assert _dry_run(tree, "fig13") == {"ride_sweeps", "fig13"}
+    # a figure's rule computes what it draws (Fig. 13 its own ride sweeps): one job
+    assert _dry_run(tree, "fig13") == {"fig13"}
     assert _dry_run(tree, "fig03") == {"fig03"}
 
 
-def test_the_default_target_draws_each_item_with_its_own_rule(tree):
-    # one rule per item and no other rule making its files: a rule name means one figure
+def test_the_default_target_draws_the_items_in_their_batches(tree):
+    # the batches (one process each) make every item's files; no item's own rule runs
     jobs = _dry_run(tree)
-    assert {"ride_sweeps", "verdict", "table3"} | {f"fig{n:02d}" for n in range(3, 16)} <= jobs
-    assert not {j for j in jobs if j.startswith("batch")}
+    items = {"ride_sweeps", "table3", "errata"} | {f"fig{n:02d}" for n in range(3, 17)}
+    assert {"figures_psd", "figures_speed", "verdict"} <= jobs, jobs
+    assert not jobs & items, jobs
