@@ -231,11 +231,23 @@ def test_output_on_a_full_disk(capsys, tmp_path, monkeypatch):
     target = tmp_path / "m.csv"
     target.write_text("previous result\n")
 
-    def full(self, handle, **kw):
-        handle.write("mode,na")
-        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+    class FullDisk:  # the temporary file's handle: a few bytes land, then the disk is full
+        def __init__(self, handle):
+            self.handle = handle
 
-    monkeypatch.setattr(pd.DataFrame, "to_csv", full)
+        def write(self, text):
+            self.handle.write(text[:7])
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.handle.close()
+
+    real_open = open
+    # at the file, not at the formatter: write_csv formats some tables itself, others by to_csv
+    monkeypatch.setattr(io, "open", lambda *a, **k: FullDisk(real_open(*a, **k)), raising=False)
     _one_line_error(
         capsys, ["modes", "--vehicle", V, "--out", str(target)], [str(target), "disk full"]
     )
