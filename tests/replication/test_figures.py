@@ -10,6 +10,7 @@ from railride import track as trk
 from railride.model import VARIANTS
 from railride.replication import figures as F
 from railride.replication import plots as P
+from railride.replication import plots_speed as PS
 from railride.ride import speed_grid
 
 SPEC = trk.paper_table1()
@@ -182,9 +183,9 @@ def test_plots_draw_the_frames_numbers(setup, sweeps):
         (P.coherence(coh), coh, "wavelength_m", "real_coherence", ["coherence"]),
         (P.roll_coherence(roll), roll, "f_hz", "psd_rad2_s4_per_hz", ["coherence"]),
         (P.psd_coherence(pcoh), pcoh, "f_hz", psd, ["point", "coherence"]),
-        (P.ride_vs_speed(r12, [298.8]), r12, "v_kmh", "index", ["body", "point"]),
-        (P.ride_variants(r14), r14, "v_kmh", "index", ["body"]),
-        (P.ride_coherence(r15), r15, "v_kmh", "index", ["body", "point", "coherence"]),
+        (PS.ride_vs_speed(r12, [298.8]), r12, "v_kmh", "index", ["body", "point"]),
+        (PS.ride_variants(r14), r14, "v_kmh", "index", ["body"]),
+        (PS.ride_coherence(r15), r15, "v_kmh", "index", ["body", "point", "coherence"]),
         (P.layout(lay), lay[lay.element == "point"], "x_m", "y_m", ["element"]),
     ]
     for fig, frame, x, y, by in cases:

@@ -21,6 +21,7 @@ from railride.frf import modes as frf_modes
 from railride.model import build_model
 from railride.replication import figures as F
 from railride.replication import plots as P
+from railride.replication import plots_speed as PS
 from railride.ride import DEFINITIONS, speed_grid
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -155,7 +156,7 @@ def sweep(setup):
 
 
 def test_ride_index_axis_names_its_definition(sweep):
-    fig = P.ride_vs_speed(F.select_sweeps(sweep, ["F"], ["flexible", "rigid"], ["partial"]))
+    fig = PS.ride_vs_speed(F.select_sweeps(sweep, ["F"], ["flexible", "rigid"], ["partial"]))
     label = fig.axes[0].get_ylabel().replace("\n", " ")
     assert DEFINITIONS["wb_rms"].description in label
 
@@ -169,7 +170,7 @@ def test_fig13_marks_the_papers_values_from_the_claims_table(sweep):
     quoted = CLAIMS.set_index("id").loc[["F_rigid_298", "F_flexible_298"], "paper_value"]
     np.testing.assert_array_equal(paper["index"], quoted.astype(float))
     frame = F.select_sweeps(sweep, ["F"], ["flexible", "rigid"], ["partial"])
-    fig = P.ride_vs_speed(frame, [298.8], paper)
+    fig = PS.ride_vs_speed(frame, [298.8], paper)
     diamonds = [ln for ln in fig.axes[0].get_lines() if ln.get_marker() == "D"]
     assert sorted((ln.get_xdata()[0], ln.get_ydata()[0]) for ln in diamonds) == sorted(
         zip(paper["v_kmh"], paper["index"])

@@ -18,6 +18,7 @@ from matplotlib.text import Text
 from railride import track as trk
 from railride.replication import figures as F
 from railride.replication import plots as P
+from railride.replication import plots_speed as PS
 from railride.ride import speed_grid
 from railride.units import KMH_PER_M_S
 
@@ -75,7 +76,7 @@ def test_fig13_paper_values_hide_no_curve(setup):
         {"claim": "F_flexible_298", "point": "F", "body": "flexible", "v_kmh": 298.8},
     ]
     with matplotlib.rc_context({"figure.dpi": 60}):
-        fig = P.ride_vs_speed(frame, [298.8], F.paper_values(CLAIMS, marks))
+        fig = PS.ride_vs_speed(frame, [298.8], F.paper_values(CLAIMS, marks))
         _drawn(fig)
         ax = fig.axes[0]
         quoted = [t for t in ax.texts if t.get_text().startswith("paper:")]
@@ -107,7 +108,7 @@ def test_readings_scan_uses_okabe_ito_and_short_statements():
         }
     )
     short = dict(zip(LABELS["id"], LABELS["label"]))
-    fig = P.readings_scan(frame, short)
+    fig = PS.readings_scan(frame, short)
     ax = fig.axes[0]
     cmap = ax.get_images()[0].get_cmap()
     assert [to_hex(cmap(0.0)), to_hex(cmap(1.0))] == ["#e69f00", "#0072b2"]

@@ -67,7 +67,11 @@ LIB_COMPUTE = [
 SIMULATE_LIB = [
     f"src/railride/{m}.py" for m in ("simulate", "simulate_modal", "simcheck")
 ]
-LIB_PLOT = ["src/railride/plots.py", "src/railride/replication/plots.py"]
+LIB_PLOT = [
+    "src/railride/plots.py",
+    "src/railride/replication/plots.py",
+    "src/railride/replication/plots_speed.py",
+]
 LIB_REPORT = ["src/railride/report.py", "src/railride/replication/report.py"]
 CLAIMS = "data/targets/claims.csv"
 # The claims machinery (railride.replication: context, measures, claims) and the readings scan.

@@ -15,6 +15,7 @@ from _common import mark_reading, save_figure
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from railride.replication import plots as P
+from railride.replication import plots_speed as PS
 
 FIG08_NOTE = (
     "The torsion hump at D and F peaks below T1: each wheelset's input alone would peak at the "
@@ -43,11 +44,11 @@ def _figure(name, frames, marks):
     if name == "fig11":
         return P.psd_coherence(data, modes)
     if name in ("fig12", "fig13"):
-        return P.ride_vs_speed(data, marks, paper)
+        return PS.ride_vs_speed(data, marks, paper)
     if name == "fig14":
-        return P.ride_variants(data, marks)
+        return PS.ride_variants(data, marks)
     if name == "fig15":
-        return P.ride_coherence(data, marks)
+        return PS.ride_coherence(data, marks)
     if name == "fig16":
         from railride.plots import time_domain_check
 

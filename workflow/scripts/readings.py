@@ -26,7 +26,7 @@ from railride import progress
 from railride.parameters import load_points, load_vehicle
 from railride.replication import bank as B
 from railride.replication import noise as NZ
-from railride.replication import plots as P
+from railride.replication import plots_speed as PS
 from railride.replication import regions as G
 from railride.replication import scan as S
 from railride.replication import scan_report as SR
@@ -123,7 +123,7 @@ write_csv(matrix, sm.output.data)
 with matplotlib.rc_context(fname=sm.input.style):
     labels = pd.read_csv(sm.input.claim_labels, keep_default_na=False)
     short = dict(zip(labels["id"], labels["label"]))
-    fig = P.readings_scan(matrix, short)
+    fig = PS.readings_scan(matrix, short)
     freeze_layout(fig)  # one layout for both files, not one per save
     save_figure(fig, [sm.output.png, sm.output.pdf])
 log.info(

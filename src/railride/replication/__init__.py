@@ -10,7 +10,8 @@ series-100 car (Figs. 3-15, Table 3, the statements of ``data/targets/claims.csv
 * :mod:`~railride.replication.readings`, :mod:`~railride.replication.bank`,
   :mod:`~railride.replication.scan`, :mod:`~railride.replication.scan_report`: the paper's
   open choices as declared readings, scanned jointly;
-* :mod:`~railride.replication.figures`, :mod:`~railride.replication.plots`: the data behind
+* :mod:`~railride.replication.figures`, :mod:`~railride.replication.plots` (Figs. 3-11),
+  :mod:`~railride.replication.plots_speed` (Figs. 12-15, the scan): the data behind
   every figure and table of the paper, and their plots;
 * :mod:`~railride.replication.report`: the validation table and the report's verdict table.
 
