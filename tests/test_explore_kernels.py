@@ -70,3 +70,29 @@ def test_a_kernel_lends_nothing_when_unstored_or_of_another_spectrum(vehicle):
 def test_kernel_on_nodes_refuses_bad_nodes(f):
     with pytest.raises(ValueError, match="f_hz"):
         SpeedKernel.on_nodes(f, SPEC, SPEEDS, [0.0, 2.5])
+
+
+def test_the_worker_thread_gives_the_serial_bits(vehicle, points):
+    """Oracle: the same explorer without its worker thread (``workers=0``): the worker computes
+    the mode table and a new grid's own columns, the same operations in the same order, so
+    every value is equal bit for bit; designs that stay on a grid and that build new ones."""
+    from railride.explore.engine import Explorer
+
+    speeds = np.linspace(25.0, 110.0, 12)
+    serial = Explorer(vehicle, points, speeds, workers=0, cache_mib=64)
+    threaded = Explorer(vehicle, points, speeds, workers=1, cache_mib=64)
+    designs = ({}, {"ks": 1.5e6}, {"bending2.f_hz": 15.92}, {"bending2.f_hz": 16.3, "ks": 1e6})
+    built = 0
+    for overrides in designs:
+        a = serial.evaluate(overrides, points["A"])
+        b = threaded.evaluate(overrides, points["A"])
+        assert a.rebuilt == b.rebuilt
+        built += b.rebuilt
+        assert a.modes.equals(b.modes)
+        for body in ("flexible", "rigid"):
+            for coherence in trk.COHERENCE_MODELS:
+                assert np.array_equal(a.index(body, coherence), b.index(body, coherence))
+    assert built >= 2  # new grids, whose own columns the worker computed
+    assert [s.grid.size for s in serial.slots] == [s.grid.size for s in threaded.slots]
+    with pytest.raises(ValueError, match="workers = 2"):
+        Explorer(vehicle, points, workers=2)

@@ -28,6 +28,7 @@ import math
 import os
 import time
 from collections.abc import Iterable, Mapping
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -344,6 +345,9 @@ class Explorer:
         Grids and kernels kept (least recently used dropped). A kept grid may hold on to the
         stored kernel it borrows columns from (:mod:`railride.explore.kernels`, at least half of
         that kernel's columns): memory stays within about one more stored kernel.
+    workers : int
+        0 or 1 worker thread: it computes a design's mode table and a new grid's own kernel
+        columns while the caller contracts the stored kernels (two cores; the same arithmetic).
     """
 
     def __init__(
@@ -354,6 +358,7 @@ class Explorer:
         *,
         cache_mib: float = 512.0,
         max_slots: int = 2,
+        workers: int = 1,
     ) -> None:
         if not isinstance(vehicle, Vehicle):
             raise TypeError(f"vehicle = {vehicle!r}: expected a railride.parameters.Vehicle")
@@ -362,6 +367,9 @@ class Explorer:
         self.speeds_m_s = np.asarray(speeds_m_s, dtype=float)
         self.cache_mib = float(cache_mib)
         self.max_slots = int(max_slots)
+        if workers not in (0, 1):
+            raise ValueError(f"workers = {workers!r}: expected 0 or 1 (threads)")
+        self._pool = ThreadPoolExecutor(1, "railride-explore") if workers else None
         self._slots: list[_Slot] = []
 
     # ------------------------------------------------------------------ validation
@@ -418,6 +426,7 @@ class Explorer:
         return None
 
     def _build_slot(self, model: Model, spectrum: str, dist: tuple) -> _Slot:
+        """A new grid and its kernel, kept (its own columns may still be computing)."""
         t0 = time.perf_counter()
         grid = ride_grid(model, v_min_m_s=float(self.speeds_m_s.min()))
         # the stored columns of the nodes this grid shares with the slots' grids (most recently
@@ -430,6 +439,7 @@ class Explorer:
             model.vehicle.wheelset_x,
             tuple(donors),
             cache_mib=self.cache_mib,
+            pool=self._pool,
         )
         slot = _Slot(
             grid,
@@ -444,8 +454,9 @@ class Explorer:
         del self._slots[: max(0, len(self._slots) - self.max_slots)]
         return slot
 
-    def _slots_for(self, models: dict, spectrum: str, dist: tuple) -> tuple[dict, int]:
-        """A slot per body, shared when one grid resolves both; and how many were built."""
+    def _slots_for(self, models: dict, spectrum: str, dist: tuple, valid) -> tuple[dict, int]:
+        """A slot per body, shared when one grid resolves both; and how many were built
+        (``valid()`` first: a grid is built and kept for a valid design only)."""
         poles = {b: PoleResidue.from_model(m).poles for b, m in models.items()}
         shared = self._find_slot(list(poles.values()), spectrum, dist)
         if shared is not None:
@@ -454,6 +465,7 @@ class Explorer:
         for body, model in models.items():  # flexible first: its grid usually serves both
             slot = self._find_slot([poles[body]], spectrum, dist)
             if slot is None:
+                valid()
                 slot = self._build_slot(model, spectrum, dist)
                 built += 1
             out[body] = slot
@@ -504,10 +516,20 @@ class Explorer:
                 f"ride index definition = {definition!r}: expected one of {sorted(DEFINITIONS)}"
             )
         models = {"flexible": build_model(vehicle), "rigid": build_model(vehicle, 0, 0)}
-        table = modes(models["flexible"])  # refuses non-physical eigenvalues and damping
+        kept, table = list(self._slots), None
+        try:  # the mode table (in the worker) refuses non-physical eigenvalues and damping
+            PoleResidue.from_model(models["flexible"])  # kept per model, for the mode table too
+            table = _submit(self._pool, modes, models["flexible"])
+            return self._evaluate(vehicle, models, table, point, spectrum, definition, overrides)
+        except BaseException:
+            self._slots[:] = kept  # nothing kept of a design that fails; its modes' error first
+            (table or _submit(None, modes, models["flexible"])).result()
+            raise
+
+    def _evaluate(self, vehicle, models, table, point, spectrum, definition, overrides):
         row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
         dist = tuple(wheelset_distances(vehicle.wheelset_x).tolist())
-        slots, rebuilt = self._slots_for(models, spectrum, dist)
+        slots, rebuilt = self._slots_for(models, spectrum, dist, table.result)
         jobs, shares = [], []
         for slot in dict.fromkeys(slots.values()):  # one right-hand side per distinct slot
             names = [b for b in BODIES if slots[b] is slot]
@@ -547,10 +569,22 @@ class Explorer:
             spectrum,
             self.speeds_m_s,
             {b: bodies[b] for b in BODIES},
-            table,
+            table.result(),
             rebuilt,
             definition,
         )
+
+
+def _submit(pool: ThreadPoolExecutor | None, fn, *args) -> Future:
+    """``fn(*args)`` in ``pool``'s worker, or now without a pool; its result or error later."""
+    if pool is not None:
+        return pool.submit(fn, *args)
+    out: Future = Future()
+    try:
+        out.set_result(fn(*args))
+    except Exception as exc:  # noqa: BLE001 (raised by result(), as a worker's is)
+        out.set_exception(exc)
+    return out
 
 
 # ---------------------------------------------------------------------------- tables

@@ -15,10 +15,16 @@ of every grid it serves scattered onto its nodes: the flexible body's new grid a
 body's old one then cost one pass over the kernel they share, and one over the new columns.
 The result equals the contraction of the grid's own kernel to round-off (the same products,
 summed in another order).
+
+Given an executor (``pool``), a new grid's own columns are computed in its worker thread while
+the caller contracts the stored kernels (numpy's loops and BLAS release the GIL, the two use the
+machine's two cores); :func:`contract` takes the stored kernels first and waits for the new
+columns last. The arithmetic is the same as without a pool, bit for bit.
 """
 
 from __future__ import annotations
 
+from concurrent.futures import Executor, Future
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,9 +50,10 @@ class GridKernel:
     ----------
     f_hz : ndarray (Nf,)
         The grid's nodes, Hz.
-    parts : tuple of (SpeedKernel, ndarray, ndarray)
+    parts : tuple of (SpeedKernel or Future, ndarray, ndarray)
         ``(kernel, idx, pos)``: the grid's nodes ``pos`` are the kernel's nodes ``idx``; every
-        node of the grid is in exactly one part.
+        node of the grid is in exactly one part. The new columns are a ``Future`` while a
+        worker computes them (``build`` with a pool); :meth:`resolve` waits for them.
     spectrum : TrackSpectrum
         The track spectrum of every part (m^2/(cycle/m)).
     distances_m : ndarray (D,)
@@ -60,8 +67,26 @@ class GridKernel:
 
     @property
     def kernels(self) -> tuple:
-        """The stored kernels this grid's columns come from."""
-        return tuple(p[0] for p in self.parts)
+        """The stored kernels this grid's columns come from (waits for pending columns)."""
+        return tuple(p[0] for p in self.resolve().parts)
+
+    def resolve(self) -> GridKernel:
+        """Wait for the columns a worker is computing (:meth:`build` with a pool), if any.
+
+        Returns
+        -------
+        GridKernel
+            This kernel, every part a :class:`SpeedKernel`.
+
+        Raises
+        ------
+        Exception
+            What the worker raised (``ValueError`` for a spectrum that does not cover f/v).
+        """
+        if any(isinstance(p[0], Future) for p in self.parts):
+            parts = tuple((_done(k), idx, pos) for k, idx, pos in self.parts)
+            object.__setattr__(self, "parts", parts)
+        return self
 
     @classmethod
     def build(
@@ -73,6 +98,7 @@ class GridKernel:
         donors: tuple = (),
         *,
         cache_mib: float = 0.0,
+        pool: Executor | None = None,
     ) -> GridKernel:
         """The kernel of ``grid``, from the stored columns of ``donors`` where they have its
         nodes, and a new kernel of the other nodes.
@@ -94,6 +120,10 @@ class GridKernel:
         cache_mib : float
             As for :meth:`SpeedKernel.build` (MiB): a kernel that does not fit is not stored,
             and then lends no columns.
+        pool : Executor, optional
+            Computes the new nodes' columns (when donors lend some) while the caller goes on:
+            the result's last part is then a ``Future`` until :meth:`resolve` or
+            :func:`contract`.
 
         Returns
         -------
@@ -120,9 +150,18 @@ class GridKernel:
             return cls(f, ((k, whole, whole),), spectrum, k.distances_m)
         check_delay_resolution(grid, float(x.max() - x.min()), float(speeds.min()), DELAY_RTOL)
         if np.any(free):
-            k = SpeedKernel.on_nodes(f[free], spectrum, speeds, x, cache_mib=cache_mib)
-            parts.append((k, np.arange(k.f_hz.size), np.flatnonzero(free)))
+            args = (f[free], spectrum, speeds, x)
+            new = (
+                SpeedKernel.on_nodes(*args, cache_mib=cache_mib)
+                if pool is None
+                else pool.submit(SpeedKernel.on_nodes, *args, cache_mib=cache_mib)
+            )
+            parts.append((new, np.arange(np.count_nonzero(free)), np.flatnonzero(free)))
         return cls(f, tuple(parts), spectrum, parts[0][0].distances_m)
+
+
+def _done(k):
+    return k.result() if isinstance(k, Future) else k
 
 
 def _lends_to(k: SpeedKernel, spectrum, speeds: np.ndarray, dist: np.ndarray) -> bool:
@@ -148,13 +187,15 @@ def contract(jobs: list) -> list:
     -------
     list of ndarray (Nv, 2, n_cols)
         Per job, as :meth:`SpeedKernel.contract` of the grid's own kernel (to round-off).
+        Stored kernels are contracted first, columns still being computed by a worker last.
     """
     uses: dict = {}
     for n, (gk, _) in enumerate(jobs):
         for k, idx, pos in gk.parts:
             uses.setdefault(id(k), (k, []))[1].append((n, idx, pos))
     out: list = [None] * len(jobs)
-    for k, used in uses.values():
+    for k, used in sorted(uses.values(), key=lambda u: isinstance(u[0], Future)):
+        k = _done(k)
         m = 1 + 2 * k.distances_m.size
         widths = [jobs[n][1].shape[1] for n, _, _ in used]
         if len(used) == 1 and used[0][1].size == k.f_hz.size == jobs[used[0][0]][0].f_hz.size:
@@ -174,4 +215,6 @@ def contract(jobs: list) -> list:
             part = t[:, :, c0 : c0 + w]
             out[n] = part if out[n] is None else out[n] + part
             c0 += w
+    for gk, _ in jobs:
+        gk.resolve()
     return out
