@@ -304,6 +304,36 @@ def test_slider_and_dropdown_give_ride_sweep(page, vehicle, points):
     assert f"{a_wb:.3f}" in js(page, "return view('comfort_table').shadow_el.textContent;")
 
 
+def test_the_page_skips_bokehs_css_variable_lookups(page):
+    """The page replaces bokeh's per-paint lookup of ``--bk-*`` CSS variables by '' (what it
+    returns when none is set): the replacement is in place, and no style sheet of the page or
+    of a shadow root (Bokeh's views keep theirs there) sets such a variable."""
+    assert js(page, "return window.__railride_css;") is True
+    found = js(
+        page,
+        r"""
+const out = [];
+const sheets = (root) => [...(root.styleSheets || []), ...(root.adoptedStyleSheets || [])];
+const roots = [document, ...[...document.querySelectorAll('*')].filter((e) => e.shadowRoot)
+  .map((e) => e.shadowRoot)];
+for (let i = 0; i < roots.length; i++) {
+  for (const e of roots[i].querySelectorAll('*')) {
+    if (e.shadowRoot && !roots.includes(e.shadowRoot)) { roots.push(e.shadowRoot); }
+    const inline = e.getAttribute('style') || '';
+    if (inline.includes('--bk-')) { out.push(inline); }
+  }
+  for (const sheet of sheets(roots[i])) {
+    for (const rule of sheet.cssRules) {
+      if (/--bk-[a-z-]+\s*:/.test(rule.cssText)) { out.push(rule.cssText); }
+    }
+  }
+}
+return [roots.length, out];
+""",
+    )
+    assert found[0] > 10 and found[1] == []  # Bokeh's views were searched; none sets one
+
+
 def test_bad_value_is_refused_and_changes_nothing(page, vehicle):
     before = state(page)
     names = [

@@ -12,6 +12,23 @@ import json
 import numpy as np
 
 BUNDLE_JS = """
+// bokeh 3.9 reads a CSS variable (--bk-line-color and the like) for every visual property of
+// every glyph, axis, grid and title on every repaint: getComputedStyle(el).getPropertyValue,
+// which forces a style recalculation whenever the page changed since the last one (about 20
+// per design change, ~5-10 ms of the page's main thread; benchmarks/README.md). Neither the
+// explorer nor Bokeh's own style sheets set any such variable, so the lookup always gives ''
+// and is skipped: the same pixels.
+// (window.__railride_css says whether it was; a browser test checks it)
+if (window.__railride_css === undefined) {
+  window.__railride_css = false;
+  try {
+    const proto = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
+    if (typeof proto._get_css_value === 'function') {
+      proto._get_css_value = (name) => '';
+      window.__railride_css = true;
+    }
+  } catch (e) { /* another bokeh: its own lookup stays */ }
+}
 const d = bundle.data;
 if (!d.meta || d.meta.length == 0) { return; }
 const meta = JSON.parse(d.meta[0]);
