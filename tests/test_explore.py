@@ -304,11 +304,28 @@ def test_slider_and_dropdown_give_ride_sweep(page, vehicle, points):
     assert f"{a_wb:.3f}" in js(page, "return view('comfort_table').shadow_el.textContent;")
 
 
-def test_the_page_skips_bokehs_css_variable_lookups(page):
-    """The page replaces bokeh's per-paint lookup of ``--bk-*`` CSS variables by '' (what it
-    returns when none is set): the replacement is in place, and no style sheet of the page or
-    of a shadow root (Bokeh's views keep theirs there) sets such a variable."""
-    assert js(page, "return window.__railride_css;") is True
+def test_the_page_changes_to_bokehs_repaint_are_in_place(page):
+    """The page's two changes to bokeh's repaint (``BUNDLE_JS``): both in place (a bokeh that
+    moved the code fails here, not silently); a style sheet rewritten with new text changes,
+    with the same text stays the same element content; and bokeh's lookup of ``--bk-*`` CSS
+    variables, replaced by '' (what it returns when none is set), has nothing to find: no style
+    sheet of the page or of a shadow root (Bokeh's views keep theirs there) sets one."""
+    assert js(page, "return window.__railride_patches;") == {
+        "style_sheets": True,
+        "css_variables": True,
+    }
+    sheet = js(
+        page,
+        """
+const s = new (Bokeh.require('core/dom').InlineStyleSheet)(':host { top: 1px; }');
+const node = s.el.firstChild;
+s.replace(':host { top: 1px; }');
+const same = s.el.firstChild === node;
+s.replace(':host { top: 2px; }');
+return [same, s.el.textContent];
+""",
+    )
+    assert sheet == [True, ":host { top: 2px; }"]
     found = js(
         page,
         r"""

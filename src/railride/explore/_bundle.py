@@ -12,22 +12,32 @@ import json
 import numpy as np
 
 BUNDLE_JS = """
-// bokeh 3.9 reads a CSS variable (--bk-line-color and the like) for every visual property of
-// every glyph, axis, grid and title on every repaint: getComputedStyle(el).getPropertyValue,
-// which forces a style recalculation whenever the page changed since the last one (about 20
-// per design change, ~5-10 ms of the page's main thread; benchmarks/README.md). Neither the
-// explorer nor Bokeh's own style sheets set any such variable, so the lookup always gives ''
-// and is skipped: the same pixels.
-// (window.__railride_css says whether it was; a browser test checks it)
-if (window.__railride_css === undefined) {
-  window.__railride_css = false;
+// Two changes to bokeh 3.9's repaint, neither changing a pixel (window.__railride_patches says
+// which took; a browser test checks them). (1) Every renderer's paint rewrites its element's
+// position style sheet, with the same text nearly always: each rewrite invalidates the page's
+// styles, and the next read of a computed style (bokeh reads the plot's font size for every
+// tick label) forces a style recalculation; a sheet is now rewritten only when its text
+// changes. (2) Bokeh reads a CSS variable (--bk-line-color and the like) for every visual
+// property of every glyph, axis and title on every repaint (getComputedStyle); neither the
+// explorer nor Bokeh's own style sheets set one, so the lookup always gives '' and is skipped.
+// Together ~15-30 ms of the page's main thread per design change (benchmarks/README.md).
+if (window.__railride_patches === undefined) {
+  const patches = window.__railride_patches = {style_sheets: false, css_variables: false};
   try {
-    const proto = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
-    if (typeof proto._get_css_value === 'function') {
-      proto._get_css_value = (name) => '';
-      window.__railride_css = true;
+    const sheet = Bokeh.require('core/dom').InlineStyleSheet.prototype;
+    const update = sheet._update;
+    if (typeof update === 'function') {
+      sheet._update = function (css) { if (this.el.textContent !== css) { update.call(this, css); } };
+      patches.style_sheets = true;
     }
-  } catch (e) { /* another bokeh: its own lookup stays */ }
+  } catch (e) { /* another bokeh: its own code stays */ }
+  try {
+    const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
+    if (typeof visual._get_css_value === 'function') {
+      visual._get_css_value = (name) => '';
+      patches.css_variables = true;
+    }
+  } catch (e) { /* as above */ }
 }
 const d = bundle.data;
 if (!d.meta || d.meta.length == 0) { return; }
