@@ -592,6 +592,12 @@ def test_a_click_on_the_floor_map_picks_the_point(page, vehicle, points):
         assert xs.min() == 0.0 and xs.max() == pytest.approx(vehicle.L, rel=1e-15)
         expected = fr.index(xs, ys)["uncorrelated"][0]
         assert rel_err(shown, expected) < RTOL
+        # the colour bar (a mapper of its own) shows the cells' colour scale, which holds them
+        scale = js(
+            other,
+            "return ['floor_mapper', 'floor_bar_mapper'].map((n) => [model(n).low, model(n).high]);",
+        )
+        assert scale[0] == scale[1] and scale[0][0] <= shown.min() < shown.max() <= scale[0][1]
         # the map at the picked point is the ride plot's value at that speed
         at = fr.index(np.array([x]), np.array([y]))["uncorrelated"][0, 0]
         i = int(np.argmin(np.abs(SPEEDS_M_S - v_m_s)))

@@ -77,7 +77,9 @@ const show = (p) => {
   if (p.ride_ylabel !== undefined) { set(ride_yaxis, {axis_label: p.ride_ylabel}); }
   if (p.ride_y !== undefined) { set(ride.y_range, {start: p.ride_y[0], end: p.ride_y[1]}); }
   if (p.ride_x !== undefined) { set(ride.x_range, {start: p.ride_x[0], end: p.ride_x[1]}); }
-  if (p.map_range !== undefined) { set(mapper, {low: p.map_range[0], high: p.map_range[1]}); }
+  if (p.map_range !== undefined) {
+    for (const m of mappers) { set(m, {low: p.map_range[0], high: p.map_range[1]}); }
+  }
   if (p.map_title !== undefined) { set(floor.title, {text: p.map_title}); }
   if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1]}); }
   if (p.span !== undefined) { set(span, {location: p.span}); }

@@ -231,7 +231,7 @@ COMFORT_NOTE = (
 
 
 def bundle_callback(
-    bundle, sources: dict, ride, ride_yaxis, psd, span, state, tables: dict, floor, mapper
+    bundle, sources: dict, ride, ride_yaxis, psd, span, state, tables: dict, floor, mappers
 ) -> CustomJS:
     """The page's side of the bundle (:data:`railride.explore._bundle.BUNDLE_JS`)."""
     return CustomJS(
@@ -245,7 +245,7 @@ def bundle_callback(
             "state": state,
             "tables": tables,
             "floor": floor,
-            "mapper": mapper,
+            "mappers": list(mappers),
         },
         code=BUNDLE_JS,
     )
@@ -258,10 +258,10 @@ def floor_figure(length_m: float, width_m: float, cells: tuple, points: dict):
 
     Returns
     -------
-    (figure, ColumnDataSource, ColumnDataSource, LinearColorMapper)
+    (figure, ColumnDataSource, ColumnDataSource, (LinearColorMapper, LinearColorMapper))
         The figure, the map's cells (``x``, ``y`` fixed; ``value`` from the bundle), the
-        chosen point (``x``, ``y`` from the bundle) and the colour scale (its range from the
-        bundle).
+        chosen point (``x``, ``y`` from the bundle) and the colour scales of the cells and of
+        the colour bar (their range from the bundle).
     """
     xs, ys, dx, dy = cells
     gx, gy = np.meshgrid(xs, ys)
@@ -291,7 +291,11 @@ def floor_figure(length_m: float, width_m: float, cells: tuple, points: dict):
         line_color=None,
         fill_color=transform("value", mapper),
     )
-    fig.add_layout(ColorBar(color_mapper=mapper, width=10), "right")
+    # the colour bar has a mapper of its own, set to the same range: bokeh's colour bar
+    # re-draws its image and re-lays out the whole plot whenever its mapper colours data,
+    # i.e. on every new map, though only a new range changes it (~5 ms of the page per change)
+    bar = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0, name="floor_bar_mapper")
+    fig.add_layout(ColorBar(color_mapper=bar, width=10), "right")
     named = ColumnDataSource(
         {
             "x": [p.x_m for p in points.values()],
@@ -307,4 +311,4 @@ def floor_figure(length_m: float, width_m: float, cells: tuple, points: dict):
     )
     chosen = ColumnDataSource({"x": [], "y": []}, name="floor_point")
     fig.scatter("x", "y", source=chosen, size=12, marker="x", line_width=3, color="#d62728")
-    return fig, cells_source, chosen, mapper
+    return fig, cells_source, chosen, (mapper, bar)

@@ -349,7 +349,7 @@ class ExplorerApp:
         self.comfort_source, self.comfort = V.comfort_table()
         self.compare_source, self.compare = V.compare_table()
         self.cells = floor_cells(self.ex.vehicle)
-        self.floor, self.floor_source, self.floor_point, self.mapper = V.floor_figure(
+        self.floor, self.floor_source, self.floor_point, self.mappers = V.floor_figure(
             self.ex.vehicle.L, self.ex.vehicle.width, self.cells, self.ex.points
         )
         self.floor.on_event(Tap, self._on_floor_tap)
@@ -372,7 +372,7 @@ class ExplorerApp:
             self.state,
             {"modes": self.modes_view, "comfort": self.comfort, "compare": self.compare},
             self.floor,
-            self.mapper,
+            self.mappers,
         )
         self.bundle.js_on_change("data", self._bundle_js)
         self.layout = self._page()
