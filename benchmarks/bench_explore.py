@@ -322,7 +322,12 @@ def server_only(blas_threads):
     out = {}
     for what, fn in (
         ("callback", lambda i: control._on_slider("value_throttled", None, 1.3e6 + 1e3 * i)),
-        ("evaluate", lambda i: explorer.evaluate({"ks": 1.4e6 + 1e3 * i}, app.point, "fra6")),
+        (  # to the mean squares (the explorer's worker may still contract when it returns)
+            "evaluate",
+            lambda i: explorer.evaluate({"ks": 1.4e6 + 1e3 * i}, app.point, "fra6").index(
+                "flexible", "partial"
+            ),
+        ),
     ):
         cpu, wall = [], []
         for i in range(22):

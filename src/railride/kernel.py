@@ -113,6 +113,7 @@ class SpeedKernel:
     blocks: tuple
     _plan: tuple[float, np.ndarray] | None = field(repr=False, default=None)
     _panels: object = field(repr=False, default=None)
+    _stored_rows: np.ndarray | None = field(repr=False, default=None)
 
     @classmethod
     def build(
@@ -233,11 +234,17 @@ class SpeedKernel:
         per_speed = (2 * (1 + 2 * nd) + 2 * nd + 10) * nf * 8
         chunk = max(1, min(SPEEDS_PER_BLOCK, int(max_block_mib * 2**20 // per_speed)))
         store = 2 * (1 + 2 * nd) * nf * 8 * speeds.size <= cache_mib * 2**20
-        kernel = cls(f, speeds, dist, spectrum, (), plan, panels)
-        blocks = []
+        # a stored kernel is one array, its blocks views of it: a contraction is then one
+        # matrix product, which holds no lock between blocks (another thread, e.g. the
+        # explorer's worker, runs meanwhile); the work buffers serve every block
+        rows = np.empty((2 * speeds.size, (1 + 2 * nd) * nf)) if store else None
+        kernel = cls(f, speeds, dist, spectrum, (), plan, panels, rows)
+        blocks, work = [], {}
         for start in range(0, speeds.size, chunk):
             stop = min(start + chunk, speeds.size)
-            blocks.append((start, stop, kernel._rows(start, stop) if store else None))
+            if rows is not None:
+                work["rows", float] = rows[2 * start : 2 * stop].reshape(-1)
+            blocks.append((start, stop, kernel._rows(start, stop, work) if store else None))
         object.__setattr__(kernel, "blocks", tuple(blocks))
         return kernel
 
@@ -329,7 +336,10 @@ class SpeedKernel:
         work: dict = {}
         few = rhs.shape[1] <= 8  # then rhs^T block^T is faster (~25 % for 2-4 columns)
         rhs_t = np.ascontiguousarray(rhs.T) if few else rhs
-        for start, stop, rows in self.blocks:
+        blocks = self.blocks
+        if self._stored_rows is not None:  # one product for all speeds
+            blocks = ((0, self.speeds_m_s.size, self._stored_rows),)
+        for start, stop, rows in blocks:
             block = rows if rows is not None else self._rows(start, stop, work)
             target = out[start:stop].reshape(2 * (stop - start), -1)
             if few:

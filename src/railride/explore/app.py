@@ -741,6 +741,13 @@ class ExplorerApp:
             self.bundle.data = out.data()
 
     def _push_all(self) -> None:
+        # the mode table, PSD view, comfort table and floor map first: they need no mean
+        # square, which the explorer's worker may still be contracting (engine)
+        self._push_modes()
+        self._push_speed()
+        self._push_ride()
+
+    def _push_ride(self) -> None:
         file = self._file_result(self.point, self.spectrum)
         v_kmh = self.ex.speeds_m_s * KMH_PER_M_S
         scenarios = [("current", self.result)]
@@ -761,6 +768,16 @@ class ExplorerApp:
         lo = min(s[0] for s in self._ride_span.values())
         hi = max(s[1] for s in self._ride_span.values())
         self._send_prop("ride_y", nice_range(lo, hi, self._sent_props.get("ride_y")))
+        self._send_prop("ride_title", self._ride_title())
+        unit = DEFINITIONS[self.definition].unit
+        label = (
+            f"{self.definition}, {unit}"
+            if self.ride_view == "index"
+            else f"{self.definition} / the rigid body's"
+        )
+        self._send_prop("ride_ylabel", label)
+
+    def _push_modes(self) -> None:
         table = self.result.modes
         shown = self._shown.get("modes")
         if shown is None or not table.equals(shown):
@@ -777,15 +794,6 @@ class ExplorerApp:
             self._send("mode_lines", "y1", np.full(keep.sum(), 1e30))
             labels = mode_line_labels(f[keep], table["mode"].to_numpy()[keep], table["name"][keep])
             self._send("mode_lines", "label", labels)
-        self._send_prop("ride_title", self._ride_title())
-        unit = DEFINITIONS[self.definition].unit
-        label = (
-            f"{self.definition}, {unit}"
-            if self.ride_view == "index"
-            else f"{self.definition} / the rigid body's"
-        )
-        self._send_prop("ride_ylabel", label)
-        self._push_speed()
 
     def _ride_curves(self, res) -> dict[str, np.ndarray]:
         """The ride plot's curves per body: the index, or each body's index over the rigid

@@ -28,7 +28,7 @@ import math
 import os
 import time
 from collections.abc import Iterable, Mapping
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -52,15 +52,13 @@ from ..parameters import (
 )
 from ..response import (
     WheelTransfer,
-    mix_components,
     output_psd,
     wheel_transfer,
     wheelset_distances,
 )
 from ..ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_index_weight
 from ..units import KMH_PER_M_S
-from .kernels import GridKernel
-from .kernels import contract as contract_kernels
+from .kernels import GridKernel, MeanSquares, done, mean_squares
 
 __all__ = [
     "BODIES",
@@ -202,7 +200,7 @@ class _BodyState:
     wt: WheelTransfer
     weight: np.ndarray  # |Wb|^2 and band of the paper's index on the grid (the comfort table)
     wk: np.ndarray  # |Wk|^2 on the grid (ISO 2631-1 vertical)
-    ms: dict  # coherence -> (Nv,) mean squares of the chosen definition
+    ms: Mapping  # coherence -> (Nv,) mean squares of the chosen definition (MeanSquares)
     index_weight: np.ndarray  # |W|^2 and band of the chosen definition on the grid
 
 
@@ -454,9 +452,8 @@ class Explorer:
         del self._slots[: max(0, len(self._slots) - self.max_slots)]
         return slot
 
-    def _slots_for(self, models: dict, spectrum: str, dist: tuple, valid) -> tuple[dict, int]:
-        """A slot per body, shared when one grid resolves both; and how many were built
-        (``valid()`` first: a grid is built and kept for a valid design only)."""
+    def _slots_for(self, models: dict, spectrum: str, dist: tuple) -> tuple[dict, int]:
+        """A slot per body, shared when one grid resolves both; and how many were built."""
         poles = {b: PoleResidue.from_model(m).poles for b, m in models.items()}
         shared = self._find_slot(list(poles.values()), spectrum, dist)
         if shared is not None:
@@ -465,7 +462,6 @@ class Explorer:
         for body, model in models.items():  # flexible first: its grid usually serves both
             slot = self._find_slot([poles[body]], spectrum, dist)
             if slot is None:
-                valid()
                 slot = self._build_slot(model, spectrum, dist)
                 built += 1
             out[body] = slot
@@ -519,17 +515,18 @@ class Explorer:
         kept, table = list(self._slots), None
         try:  # the mode table (in the worker) refuses non-physical eigenvalues and damping
             PoleResidue.from_model(models["flexible"])  # kept per model, for the mode table too
-            table = _submit(self._pool, modes, models["flexible"])
+            table = self._pool.submit(modes, models["flexible"]) if self._pool else None
+            table = table or done(modes, models["flexible"])
             return self._evaluate(vehicle, models, table, point, spectrum, definition, overrides)
         except BaseException:
             self._slots[:] = kept  # nothing kept of a design that fails; its modes' error first
-            (table or _submit(None, modes, models["flexible"])).result()
+            (table or done(modes, models["flexible"])).result()
             raise
 
     def _evaluate(self, vehicle, models, table, point, spectrum, definition, overrides):
         row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
         dist = tuple(wheelset_distances(vehicle.wheelset_x).tolist())
-        slots, rebuilt = self._slots_for(models, spectrum, dist, table.result)
+        slots, rebuilt = self._slots_for(models, spectrum, dist)
         jobs, shares = [], []
         for slot in dict.fromkeys(slots.values()):  # one right-hand side per distinct slot
             names = [b for b in BODIES if slots[b] is slot]
@@ -546,19 +543,26 @@ class Explorer:
             rhs = contraction_rhs(both, slot.grid, slot.kernel.distances_m, weight[None, :])
             jobs.append((slot.kernel, rhs))
             shares.append((slot, names, wts))
+        # one pass over each stored kernel for every slot it serves (explore.kernels). On the
+        # fast path the worker contracts while the caller goes on (the app's PSD, comfort table
+        # and floor map need no mean square); after a new grid the caller contracts the stored
+        # kernels while the worker computes the new columns
+        names = [n for _, n, _ in shares]
+        if self._pool is not None and not rebuilt:
+            mix = self._pool.submit(mean_squares, jobs, names)
+        else:
+            mix = done(mean_squares, jobs, names)
+            mix.result()  # an error raises here
         bodies = {}
-        # one pass over each stored kernel for every slot it serves (explore.kernels)
-        for t, (slot, names, wts) in zip(contract_kernels(jobs), shares):
-            comp = t.reshape(t.shape[0], 2, 2, len(names))  # (speed, spectrum, part, output)
-            for j, (body, wt) in enumerate(zip(names, wts)):
-                ms = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
+        for slot, names, wts in shares:
+            for body, wt in zip(names, wts):
                 bodies[body] = _BodyState(
                     models[body],
                     slot.grid,
                     wt,
                     slot.weight,
                     slot.wk,
-                    ms,
+                    MeanSquares(mix, body),
                     slot.index_weight(definition),
                 )
         overrides = {k: float(v) for k, v in overrides.items()}
@@ -573,18 +577,6 @@ class Explorer:
             rebuilt,
             definition,
         )
-
-
-def _submit(pool: ThreadPoolExecutor | None, fn, *args) -> Future:
-    """``fn(*args)`` in ``pool``'s worker, or now without a pool; its result or error later."""
-    if pool is not None:
-        return pool.submit(fn, *args)
-    out: Future = Future()
-    try:
-        out.set_result(fn(*args))
-    except Exception as exc:  # noqa: BLE001 (raised by result(), as a worker's is)
-        out.set_exception(exc)
-    return out
 
 
 # ---------------------------------------------------------------------------- tables

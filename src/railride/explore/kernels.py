@@ -24,6 +24,7 @@ columns last. The arithmetic is the same as without a pool, bit for bit.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
 
@@ -34,8 +35,9 @@ from .. import track as trk
 from ..delays import DELAY_RTOL, check_delay_resolution, wheelset_distances
 from ..grid import FrequencyGrid
 from ..kernel import SpeedKernel
+from ..response import mix_components
 
-__all__ = ["MIN_DONOR_USE", "GridKernel", "contract"]
+__all__ = ["MIN_DONOR_USE", "GridKernel", "MeanSquares", "contract", "done", "mean_squares"]
 
 #: A stored kernel lends its columns to a new grid only if the grid uses at least this share
 #: of them: each contraction passes over the whole kernel.
@@ -217,4 +219,65 @@ def contract(jobs: list) -> list:
             c0 += w
     for gk, _ in jobs:
         gk.resolve()
+    return out
+
+
+def mean_squares(jobs: list, names: list) -> dict:
+    """Mean squares per body and coherence model from the contractions of ``jobs``.
+
+    Parameters
+    ----------
+    jobs : list of (GridKernel, ndarray)
+        As for :func:`contract`: per job the right-hand side of its bodies' outputs
+        (:func:`railride.kernel.contraction_rhs` of one weighting, both parts, one output per
+        body).
+    names : list of list of str
+        The bodies of each job, in the order of their outputs.
+
+    Returns
+    -------
+    dict
+        ``body -> coherence model -> (Nv,)`` mean squares, in the weighting's unit squared.
+    """
+    out = {}
+    for t, bodies in zip(contract(jobs), names):
+        comp = t.reshape(t.shape[0], 2, 2, len(bodies))  # (speed, spectrum, part, output)
+        for j, body in enumerate(bodies):
+            out[body] = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
+    return out
+
+
+class MeanSquares(Mapping):
+    """A body's mean squares per coherence model, (Nv,) each, from a :func:`mean_squares`
+    that may still run in a worker thread: the first look waits for it (and raises what it
+    raised).
+
+    Parameters
+    ----------
+    mix : Future
+        Of :func:`mean_squares`.
+    body : str
+        The body's name.
+    """
+
+    def __init__(self, mix: Future, body: str) -> None:
+        self._mix, self._body = mix, body
+
+    def __getitem__(self, coherence: str) -> np.ndarray:
+        return self._mix.result()[self._body][coherence]
+
+    def __iter__(self):
+        return iter(trk.COHERENCE_MODELS)
+
+    def __len__(self) -> int:
+        return len(trk.COHERENCE_MODELS)
+
+
+def done(fn, *args) -> Future:
+    """``fn(*args)`` run now, as a finished ``Future`` (its result, or the error it raised)."""
+    out: Future = Future()
+    try:
+        out.set_result(fn(*args))
+    except Exception as exc:  # noqa: BLE001 (raised by result(), as a worker's is)
+        out.set_exception(exc)
     return out
