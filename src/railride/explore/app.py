@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import html
 import json
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -983,6 +984,9 @@ def serve(
                 "(0 on the command line: numpy's default)"
             )
         threadpool_limits(limits=blas_threads, user_api="blas")
+    # the explorer's worker thread gets the GIL within 0.5 ms, not Python's 5 ms: its matrix
+    # product (without the GIL) starts while this thread builds the page's tables
+    sys.setswitchinterval(5e-4)
     explorer = Explorer(vehicle, points)
     first = next(iter(points.values()), None) or explorer.custom_point(vehicle.L / 2, 0.0)
     explorer.evaluate({}, first, spectrum)  # grid and kernel ready before the first page

@@ -344,8 +344,9 @@ class Explorer:
         stored kernel it borrows columns from (:mod:`railride.explore.kernels`, at least half of
         that kernel's columns): memory stays within about one more stored kernel.
     workers : int
-        0 or 1 worker thread: it computes a design's mode table and a new grid's own kernel
-        columns while the caller contracts the stored kernels (two cores; the same arithmetic).
+        0 or 1 worker thread: it computes a new grid's own kernel columns while the caller
+        contracts the stored kernels, or contracts them while the caller goes on (two cores;
+        the same arithmetic).
     """
 
     def __init__(
@@ -512,18 +513,15 @@ class Explorer:
                 f"ride index definition = {definition!r}: expected one of {sorted(DEFINITIONS)}"
             )
         models = {"flexible": build_model(vehicle), "rigid": build_model(vehicle, 0, 0)}
-        kept, table = list(self._slots), None
-        try:  # the mode table (in the worker) refuses non-physical eigenvalues and damping
-            PoleResidue.from_model(models["flexible"])  # kept per model, for the mode table too
-            table = self._pool.submit(modes, models["flexible"]) if self._pool else None
-            table = table or done(modes, models["flexible"])
-            return self._evaluate(vehicle, models, table, point, spectrum, definition, overrides)
+        kept = list(self._slots)
+        try:
+            return self._evaluate(vehicle, models, point, spectrum, definition, overrides)
         except BaseException:
-            self._slots[:] = kept  # nothing kept of a design that fails; its modes' error first
-            (table or done(modes, models["flexible"])).result()
+            self._slots[:] = kept  # nothing kept of a design that fails
+            modes(models["flexible"])  # its error first (non-physical eigenvalues or damping)
             raise
 
-    def _evaluate(self, vehicle, models, table, point, spectrum, definition, overrides):
+    def _evaluate(self, vehicle, models, point, spectrum, definition, overrides):
         row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
         dist = tuple(wheelset_distances(vehicle.wheelset_x).tolist())
         slots, rebuilt = self._slots_for(models, spectrum, dist)
@@ -544,8 +542,9 @@ class Explorer:
             jobs.append((slot.kernel, rhs))
             shares.append((slot, names, wts))
         # one pass over each stored kernel for every slot it serves (explore.kernels). On the
-        # fast path the worker contracts while the caller goes on (the app's PSD, comfort table
-        # and floor map need no mean square); after a new grid the caller contracts the stored
+        # fast path the worker contracts (one matrix product, without the GIL) while this
+        # thread goes on with the mode table and the app with its PSD, comfort table and floor
+        # map (they need no mean square); after a new grid this thread contracts the stored
         # kernels while the worker computes the new columns
         names = [n for _, n, _ in shares]
         if self._pool is not None and not rebuilt:
@@ -553,6 +552,7 @@ class Explorer:
         else:
             mix = done(mean_squares, jobs, names)
             mix.result()  # an error raises here
+        table = modes(models["flexible"])  # refuses non-physical eigenvalues and damping
         bodies = {}
         for slot, names, wts in shares:
             for body, wt in zip(names, wts):
@@ -573,7 +573,7 @@ class Explorer:
             spectrum,
             self.speeds_m_s,
             {b: bodies[b] for b in BODIES},
-            table.result(),
+            table,
             rebuilt,
             definition,
         )
