@@ -74,8 +74,9 @@ def test_kernel_on_nodes_refuses_bad_nodes(f):
 
 def test_the_worker_thread_gives_the_serial_bits(vehicle, points):
     """Oracle: the same explorer without its worker thread (``workers=0``): the worker computes
-    the mode table and a new grid's own columns, the same operations in the same order, so
-    every value is equal bit for bit; designs that stay on a grid and that build new ones."""
+    a new grid's own columns, or the contraction of a design on a cached grid, the same
+    operations in the same order, so every value is equal bit for bit; designs that stay on a
+    grid and that build new ones."""
     from railride.explore.engine import Explorer
 
     speeds = np.linspace(25.0, 110.0, 12)
