@@ -40,7 +40,7 @@ import pytest
 import railride
 
 #: Modules whose import needs an optional extra: checked where the extra is installed.
-OPTIONAL = {"railride.explore.app": "bokeh"}
+OPTIONAL = {"railride.explore.app": "bokeh", "railride.explore.server": "bokeh"}
 
 _UNDERLINE = re.compile(r"^\s*-{3,}\s*$")
 _ENTRY = re.compile(r"^(?P<names>[*\w][\w*, ]*?)\s*(?::\s*(?P<type>.*))?$")

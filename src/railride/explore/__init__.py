@@ -1,8 +1,8 @@
 """Interactive explorer: ``railride explore``, a local web app over the ride-index engine.
 
 :mod:`railride.explore.engine` holds the computations (no web stack); the Bokeh server app
-(:mod:`railride.explore.app`) is imported only by :func:`serve`, so ``import railride`` and
-``import railride.explore`` stay free of Bokeh.
+(:mod:`railride.explore.app`, served by :mod:`railride.explore.server`) is imported only by
+:func:`serve`, so ``import railride`` and ``import railride.explore`` stay free of Bokeh.
 """
 
 from __future__ import annotations
@@ -27,12 +27,12 @@ def _require_extra() -> None:
 
 
 def serve(*args: Any, **kwargs: Any) -> None:
-    """Start the explorer's web server (see :func:`railride.explore.app.serve`).
+    """Start the explorer's web server (see :func:`railride.explore.server.serve`).
 
     Parameters
     ----------
     *args, **kwargs : object
-        Passed to :func:`railride.explore.app.serve` (vehicle, floor points, host, port, ...).
+        Passed to :func:`railride.explore.server.serve` (vehicle, floor points, host, port, ...).
 
     Raises
     ------
@@ -41,6 +41,6 @@ def serve(*args: Any, **kwargs: Any) -> None:
         to install it.
     """
     _require_extra()
-    from .app import serve as _serve
+    from .server import serve as _serve
 
     _serve(*args, **kwargs)

@@ -34,15 +34,11 @@ from __future__ import annotations
 
 import html
 import json
-import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from bokeh.application import Application
-from bokeh.application.handlers.function import FunctionHandler
 from bokeh.document import Document
 from bokeh.events import Tap
 from bokeh.layouts import column, row
@@ -59,7 +55,7 @@ from bokeh.models.widgets import (
 )
 
 from .. import track as trk
-from ..parameters import FloorPoint, ParameterError, Vehicle
+from ..parameters import FloorPoint, ParameterError
 from ..ride import DEFINITIONS, PAPER_DEFINITION
 from ..units import KMH_PER_M_S
 from . import _views as V
@@ -78,13 +74,12 @@ from .engine import (
     parse_assignment,
     psd_table,
     short_message,
-    state_from_query,
     to_csv_text,
     vehicle_table,
 )
 from .floor import floor_cells, floor_map
 
-__all__ = ["ExplorerApp", "make_application", "serve"]
+__all__ = ["ExplorerApp"]
 
 #: Default speed of the PSD view, km/h (the paper's 298.8 km/h = 83 m/s, on the speed grid).
 DEFAULT_V_KMH = 298.8
@@ -907,103 +902,3 @@ class ExplorerApp:
             }
         )
         self._send_prop("state", text)
-
-
-def make_application(explorer: Explorer, spectrum: str = "fra6") -> Application:
-    """A Bokeh application whose sessions share ``explorer``.
-
-    Parameters
-    ----------
-    explorer : Explorer
-        The shared engine (grids and kernels reused by every session).
-    spectrum : str
-        Initial track spectrum.
-
-    Returns
-    -------
-    bokeh.application.Application
-    """
-
-    def start(doc) -> None:
-        request = getattr(doc.session_context, "request", None)
-        arguments = getattr(request, "arguments", None) or {}
-        ExplorerApp(doc, explorer, spectrum, state_from_query(arguments))
-
-    return Application(FunctionHandler(start))
-
-
-def serve(
-    vehicle: Vehicle,
-    points: dict,
-    *,
-    host: str = "127.0.0.1",
-    port: int = 5006,
-    spectrum: str = "fra6",
-    show: bool = False,
-    on_ready: Callable[[str], None] | None = None,
-    blas_threads: int | None = 1,
-) -> None:
-    """Serve the explorer at ``http://host:port/`` until interrupted.
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-        The file's design.
-    points : dict of str to FloorPoint
-        Named floor points (may be empty: the point is then given by x and y).
-    host : str
-        Address to listen on (default the loopback interface only).
-    port : int
-        TCP port, 1-65535.
-    spectrum : str
-        Initial track spectrum.
-    show : bool
-        Open the page in the default browser.
-    on_ready : callable, optional
-        Called with the URL once the server listens.
-    blas_threads : int or None
-        Threads of the BLAS pool (``None``: as numpy starts it). One by default: the explorer's
-        products are small, and on a loaded 2-core machine a second BLAS thread made a
-        design change 5x slower (benchmarks/README.md).
-
-    Raises
-    ------
-    ValueError
-        For a bad port or thread count, or an address the server cannot listen on.
-    """
-    from bokeh.server.server import Server
-
-    if isinstance(port, bool) or not isinstance(port, int) or not 0 < port < 65536:
-        raise ValueError(f"--port = {port!r}: expected a TCP port 1-65535")
-    if blas_threads is not None:
-        from threadpoolctl import threadpool_limits
-
-        if isinstance(blas_threads, bool) or not isinstance(blas_threads, int) or blas_threads < 1:
-            raise ValueError(
-                f"--blas-threads = {blas_threads!r}: expected a number of threads >= 1 "
-                "(0 on the command line: numpy's default)"
-            )
-        threadpool_limits(limits=blas_threads, user_api="blas")
-    # the explorer's worker thread gets the GIL within 0.5 ms, not Python's 5 ms: its matrix
-    # product (without the GIL) starts while this thread builds the page's tables
-    sys.setswitchinterval(5e-4)
-    explorer = Explorer(vehicle, points)
-    first = next(iter(points.values()), None) or explorer.custom_point(vehicle.L / 2, 0.0)
-    explorer.evaluate({}, first, spectrum)  # grid and kernel ready before the first page
-    try:
-        server = Server(
-            {"/": make_application(explorer, spectrum)},
-            address=host,
-            port=port,
-            allow_websocket_origin=[f"{host}:{port}", f"localhost:{port}", f"127.0.0.1:{port}"],
-            num_procs=1,
-        )
-        server.start()
-    except OSError as exc:  # e.g. the port is taken
-        raise ValueError(f"--host/--port = {host}:{port}: cannot listen there ({exc})") from None
-    url = f"http://{host}:{port}/"
-    if on_ready is not None:
-        on_ready(url)
-    if show:
-        server.io_loop.add_callback(server.show, "/")
-    server.io_loop.start()

@@ -24,9 +24,10 @@ columns last. The arithmetic is the same as without a pool, bit for bit.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -273,8 +274,22 @@ class MeanSquares(Mapping):
         return len(trk.COHERENCE_MODELS)
 
 
-def done(fn, *args) -> Future:
-    """``fn(*args)`` run now, as a finished ``Future`` (its result, or the error it raised)."""
+def done(fn: Callable, *args: Any) -> Future:
+    """``fn(*args)`` run now, as a finished ``Future``.
+
+    Parameters
+    ----------
+    fn : callable
+        What to run.
+    *args : object
+        Its arguments.
+
+    Returns
+    -------
+    Future
+        Done: its result, or the error ``fn`` raised (raised again by ``result()``, as a
+        worker's is).
+    """
     out: Future = Future()
     try:
         out.set_result(fn(*args))
