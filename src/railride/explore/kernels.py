@@ -153,6 +153,11 @@ class GridKernel:
             return cls(f, ((k, whole, whole),), spectrum, k.distances_m)
         check_delay_resolution(grid, float(x.max() - x.min()), float(speeds.min()), DELAY_RTOL)
         if np.any(free):
+            # the spectrum's range, checked here (on_nodes checks it too): an error in the
+            # worker would reach the caller only when it looks at the result
+            spectrum.vertical(
+                np.array([f[free].min() / speeds.max(), f[free].max() / speeds.min()])
+            )
             args = (f[free], spectrum, speeds, x)
             new = (
                 SpeedKernel.on_nodes(*args, cache_mib=cache_mib)
@@ -177,7 +182,9 @@ def _lends_to(k: SpeedKernel, spectrum, speeds: np.ndarray, dist: np.ndarray) ->
     )
 
 
-def contract(jobs: list) -> list:
+def contract(
+    jobs: list, pool: Executor | None = None, then: Callable | None = None
+) -> Any:
     """Contractions of several grids' right-hand sides, one pass over each stored kernel.
 
     Parameters
@@ -185,10 +192,16 @@ def contract(jobs: list) -> list:
     jobs : list of (GridKernel, ndarray)
         A grid's kernel and a right-hand side on its nodes, ``((1 + 2D) Nf, n_cols)``
         (:func:`railride.kernel.contraction_rhs`).
+    pool : Executor, optional
+        With columns still being computed by its worker (:meth:`GridKernel.build` with the
+        pool), the stored kernels are contracted now and those columns in the worker, after
+        it has computed them: the result is then a ``Future``.
+    then : callable, optional
+        Applied to the list before it is returned (in the worker, with a pool).
 
     Returns
     -------
-    list of ndarray (Nv, 2, n_cols)
+    list of ndarray (Nv, 2, n_cols), or what ``then`` makes of it, or a Future of that
         Per job, as :meth:`SpeedKernel.contract` of the grid's own kernel (to round-off).
         Stored kernels are contracted first, columns still being computed by a worker last.
     """
@@ -197,33 +210,45 @@ def contract(jobs: list) -> list:
         for k, idx, pos in gk.parts:
             uses.setdefault(id(k), (k, []))[1].append((n, idx, pos))
     out: list = [None] * len(jobs)
-    for k, used in sorted(uses.values(), key=lambda u: isinstance(u[0], Future)):
-        k = _done(k)
-        m = 1 + 2 * k.distances_m.size
-        widths = [jobs[n][1].shape[1] for n, _, _ in used]
-        if len(used) == 1 and used[0][1].size == k.f_hz.size == jobs[used[0][0]][0].f_hz.size:
-            n = used[0][0]
-            t = k.contract(jobs[n][1])  # a grid of this kernel's own nodes
-            out[n] = t if out[n] is None else out[n] + t
-            continue
-        rhs = np.zeros((m, k.f_hz.size, sum(widths)))
-        c0 = 0
-        for (n, idx, pos), w in zip(used, widths):
-            gk, r = jobs[n]
-            rhs[:, idx, c0 : c0 + w] = r.reshape(m, gk.f_hz.size, w)[:, pos]
-            c0 += w
-        t = k.contract(rhs.reshape(m * k.f_hz.size, -1))
-        c0 = 0
-        for (n, _, _), w in zip(used, widths):
-            part = t[:, :, c0 : c0 + w]
-            out[n] = part if out[n] is None else out[n] + part
-            c0 += w
-    for gk, _ in jobs:
-        gk.resolve()
-    return out
+    pending = [u for u in uses.values() if isinstance(u[0], Future)]
+    for k, used in uses.values():
+        if not isinstance(k, Future):
+            _contract_into(out, jobs, k, used)
+
+    def rest():
+        for k, used in pending:
+            _contract_into(out, jobs, _done(k), used)
+        for gk, _ in jobs:
+            gk.resolve()
+        return out if then is None else then(out)
+
+    return pool.submit(rest) if pool is not None and pending else rest()
 
 
-def mean_squares(jobs: list, names: list) -> dict:
+def _contract_into(out: list, jobs: list, k: SpeedKernel, used: list) -> None:
+    """Add the contraction of kernel ``k`` over the nodes its users ``used`` take from it."""
+    m = 1 + 2 * k.distances_m.size
+    widths = [jobs[n][1].shape[1] for n, _, _ in used]
+    if len(used) == 1 and used[0][1].size == k.f_hz.size == jobs[used[0][0]][0].f_hz.size:
+        n = used[0][0]
+        t = k.contract(jobs[n][1])  # a grid of this kernel's own nodes
+        out[n] = t if out[n] is None else out[n] + t
+        return
+    rhs = np.zeros((m, k.f_hz.size, sum(widths)))
+    c0 = 0
+    for (n, idx, pos), w in zip(used, widths):
+        gk, r = jobs[n]
+        rhs[:, idx, c0 : c0 + w] = r.reshape(m, gk.f_hz.size, w)[:, pos]
+        c0 += w
+    t = k.contract(rhs.reshape(m * k.f_hz.size, -1))
+    c0 = 0
+    for (n, _, _), w in zip(used, widths):
+        part = t[:, :, c0 : c0 + w]
+        out[n] = part if out[n] is None else out[n] + part
+        c0 += w
+
+
+def mean_squares(jobs: list, names: list, pool: Executor | None = None) -> dict | Future:
     """Mean squares per body and coherence model from the contractions of ``jobs``.
 
     Parameters
@@ -234,18 +259,24 @@ def mean_squares(jobs: list, names: list) -> dict:
         body).
     names : list of list of str
         The bodies of each job, in the order of their outputs.
+    pool : Executor, optional
+        As for :func:`contract`: the columns a worker still computes are contracted there.
 
     Returns
     -------
-    dict
+    dict, or Future of it
         ``body -> coherence model -> (Nv,)`` mean squares, in the weighting's unit squared.
     """
-    out = {}
-    for t, bodies in zip(contract(jobs), names):
-        comp = t.reshape(t.shape[0], 2, 2, len(bodies))  # (speed, spectrum, part, output)
-        for j, body in enumerate(bodies):
-            out[body] = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
-    return out
+
+    def mix(parts: list) -> dict:
+        out = {}
+        for t, bodies in zip(parts, names):
+            comp = t.reshape(t.shape[0], 2, 2, len(bodies))  # (speed, spectrum, part, output)
+            for j, body in enumerate(bodies):
+                out[body] = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
+        return out
+
+    return contract(jobs, pool, mix)
 
 
 class MeanSquares(Mapping):
