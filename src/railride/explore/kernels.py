@@ -182,9 +182,7 @@ def _lends_to(k: SpeedKernel, spectrum, speeds: np.ndarray, dist: np.ndarray) ->
     )
 
 
-def contract(
-    jobs: list, pool: Executor | None = None, then: Callable | None = None
-) -> Any:
+def contract(jobs: list, pool: Executor | None = None, then: Callable | None = None) -> Any:
     """Contractions of several grids' right-hand sides, one pass over each stored kernel.
 
     Parameters
