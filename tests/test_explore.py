@@ -304,6 +304,53 @@ def test_slider_and_dropdown_give_ride_sweep(page, vehicle, points):
     assert f"{a_wb:.3f}" in js(page, "return view('comfort_table').shadow_el.textContent;")
 
 
+def test_the_page_changes_to_bokehs_repaint_are_in_place(page):
+    """The page's two changes to bokeh's repaint (``BUNDLE_JS``): both in place (a bokeh that
+    moved the code fails here, not silently); a style sheet rewritten with new text changes,
+    with the same text stays the same element content; and bokeh's lookup of ``--bk-*`` CSS
+    variables, replaced by '' (what it returns when none is set), has nothing to find: no style
+    sheet of the page or of a shadow root (Bokeh's views keep theirs there) sets one."""
+    assert js(page, "return window.__railride_patches;") == {
+        "style_sheets": True,
+        "css_variables": True,
+    }
+    sheet = js(
+        page,
+        """
+const s = new (Bokeh.require('core/dom').InlineStyleSheet)(':host { top: 1px; }');
+const node = s.el.firstChild;
+s.replace(':host { top: 1px; }');
+const same = s.el.firstChild === node;
+s.replace(':host { top: 2px; }');
+return [same, s.el.textContent];
+""",
+    )
+    assert sheet == [True, ":host { top: 2px; }"]
+    found = js(
+        page,
+        r"""
+const out = [];
+const sheets = (root) => [...(root.styleSheets || []), ...(root.adoptedStyleSheets || [])];
+const roots = [document, ...[...document.querySelectorAll('*')].filter((e) => e.shadowRoot)
+  .map((e) => e.shadowRoot)];
+for (let i = 0; i < roots.length; i++) {
+  for (const e of roots[i].querySelectorAll('*')) {
+    if (e.shadowRoot && !roots.includes(e.shadowRoot)) { roots.push(e.shadowRoot); }
+    const inline = e.getAttribute('style') || '';
+    if (inline.includes('--bk-')) { out.push(inline); }
+  }
+  for (const sheet of sheets(roots[i])) {
+    for (const rule of sheet.cssRules) {
+      if (/--bk-[a-z-]+\s*:/.test(rule.cssText)) { out.push(rule.cssText); }
+    }
+  }
+}
+return [roots.length, out];
+""",
+    )
+    assert found[0] > 10 and found[1] == []  # Bokeh's views were searched; none sets one
+
+
 def test_bad_value_is_refused_and_changes_nothing(page, vehicle):
     before = state(page)
     names = [
@@ -545,6 +592,12 @@ def test_a_click_on_the_floor_map_picks_the_point(page, vehicle, points):
         assert xs.min() == 0.0 and xs.max() == pytest.approx(vehicle.L, rel=1e-15)
         expected = fr.index(xs, ys)["uncorrelated"][0]
         assert rel_err(shown, expected) < RTOL
+        # the colour bar (a mapper of its own) shows the cells' colour scale, which holds them
+        scale = js(
+            other,
+            "return ['floor_mapper', 'floor_bar_mapper'].map((n) => [model(n).low, model(n).high]);",
+        )
+        assert scale[0] == scale[1] and scale[0][0] <= shown.min() < shown.max() <= scale[0][1]
         # the map at the picked point is the ride plot's value at that speed
         at = fr.index(np.array([x]), np.array([y]))["uncorrelated"][0, 0]
         i = int(np.argmin(np.abs(SPEEDS_M_S - v_m_s)))

@@ -12,6 +12,33 @@ import json
 import numpy as np
 
 BUNDLE_JS = """
+// Two changes to bokeh 3.9's repaint, neither changing a pixel (window.__railride_patches says
+// which took; a browser test checks them). (1) Every renderer's paint rewrites its element's
+// position style sheet, with the same text nearly always: each rewrite invalidates the page's
+// styles, and the next read of a computed style (bokeh reads the plot's font size for every
+// tick label) forces a style recalculation; a sheet is now rewritten only when its text
+// changes. (2) Bokeh reads a CSS variable (--bk-line-color and the like) for every visual
+// property of every glyph, axis and title on every repaint (getComputedStyle); neither the
+// explorer nor Bokeh's own style sheets set one, so the lookup always gives '' and is skipped.
+// Together ~15-30 ms of the page's main thread per design change (benchmarks/README.md).
+if (window.__railride_patches === undefined) {
+  const patches = window.__railride_patches = {style_sheets: false, css_variables: false};
+  try {
+    const sheet = Bokeh.require('core/dom').InlineStyleSheet.prototype;
+    const update = sheet._update;
+    if (typeof update === 'function') {
+      sheet._update = function (css) { if (this.el.textContent !== css) { update.call(this, css); } };
+      patches.style_sheets = true;
+    }
+  } catch (e) { /* another bokeh: its own code stays */ }
+  try {
+    const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
+    if (typeof visual._get_css_value === 'function') {
+      visual._get_css_value = (name) => '';
+      patches.css_variables = true;
+    }
+  } catch (e) { /* as above */ }
+}
 const d = bundle.data;
 if (!d.meta || d.meta.length == 0) { return; }
 const meta = JSON.parse(d.meta[0]);
@@ -50,7 +77,9 @@ const show = (p) => {
   if (p.ride_ylabel !== undefined) { set(ride_yaxis, {axis_label: p.ride_ylabel}); }
   if (p.ride_y !== undefined) { set(ride.y_range, {start: p.ride_y[0], end: p.ride_y[1]}); }
   if (p.ride_x !== undefined) { set(ride.x_range, {start: p.ride_x[0], end: p.ride_x[1]}); }
-  if (p.map_range !== undefined) { set(mapper, {low: p.map_range[0], high: p.map_range[1]}); }
+  if (p.map_range !== undefined) {
+    for (const m of mappers) { set(m, {low: p.map_range[0], high: p.map_range[1]}); }
+  }
   if (p.map_title !== undefined) { set(floor.title, {text: p.map_title}); }
   if (p.psd_y !== undefined) { set(psd.y_range, {start: p.psd_y[0], end: p.psd_y[1]}); }
   if (p.span !== undefined) { set(span, {location: p.span}); }

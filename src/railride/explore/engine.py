@@ -24,10 +24,10 @@ leaves the explorer's state as it was.
 from __future__ import annotations
 
 import io
-import math
 import os
 import time
 from collections.abc import Iterable, Mapping
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,15 +51,14 @@ from ..parameters import (
 )
 from ..response import (
     WheelTransfer,
-    mix_components,
     output_psd,
     wheel_transfer,
     wheelset_distances,
 )
 from ..ride import DEFINITIONS, PAPER_DEFINITION, ride_grid, ride_index_weight
 from ..units import KMH_PER_M_S
-from .kernels import GridKernel
-from .kernels import contract as contract_kernels
+from .grids import RESOLUTION_LIMIT, resolution_ratio
+from .kernels import GridKernel, MeanSquares, done, mean_squares
 
 __all__ = [
     "BODIES",
@@ -90,61 +89,6 @@ SPEEDS_M_S = 25.0 + 0.25 * np.arange(341)
 
 #: Car-body variants shown (``body`` column, docs/conventions.md).
 BODIES = ("flexible", "rigid")
-
-#: Largest :func:`resolution_ratio` of a cached grid for a design still to be served by it.
-#: Measured (benchmarks/README.md, explorer section): designs at ratio <= 3 agree with their own
-#: ``ride_grid`` to <= 1.2e-11 relative; a first bending moved 0.46 Hz (ratio 5.5) costs 1e-10,
-#: a second bending moved 0.18 Hz (ratio 7.9) 5e-8.
-RESOLUTION_LIMIT = 3.0
-
-#: Poles more damped than this are not refined by :func:`railride.grid.peak_grid` (its default).
-ZETA_LIMIT = 0.3
-
-
-def resolution_ratio(
-    grid: FrequencyGrid, poles: ArrayLike, zeta_limit: float = ZETA_LIMIT
-) -> float:
-    """How much coarser than a fresh grid ``grid`` is around the given poles (dimensionless).
-
-    :func:`railride.grid.peak_grid` places panel edges at ``f_k`` and ``f_k +- gamma_k 2^j``
-    around every lightly damped pole (``gamma_k = zeta_k f_k``, Hz), so a panel at distance
-    ``d`` from the pole is about ``max(gamma_k / 4, d)`` wide. The ratio is the largest
-    ``width / max(gamma_k / 4, d)`` over the panels within ``64 gamma_k`` of each pole with
-    ``zeta < zeta_limit`` inside the grid's band: about 1-1.4 on the grid built for these
-    poles, growing as a pole moves away from its refined zone.
-
-    Parameters
-    ----------
-    grid : FrequencyGrid
-        A Gauss-Legendre panel grid with ``edges_hz``.
-    poles : array_like of complex
-        Continuous-time poles, 1/s (``PoleResidue.from_model(model).poles``).
-    zeta_limit : float
-        Poles at or above this damping ratio (dimensionless) need no refinement.
-
-    Returns
-    -------
-    float
-        ``inf`` when the grid has no panel edges (its resolution is unknown).
-    """
-    if grid.edges_hz is None or len(grid.edges_hz) < 2:
-        return math.inf
-    e = np.asarray(grid.edges_hz, dtype=float)
-    lo, hi = e[:-1], e[1:]
-    width = hi - lo
-    worst = 0.0
-    for lam in np.asarray(poles, dtype=complex).ravel():
-        if not np.isfinite(lam) or lam.imag <= 0:
-            continue
-        f_k = abs(lam) / (2.0 * np.pi)
-        zeta = -lam.real / abs(lam)
-        if zeta >= zeta_limit or not e[0] < f_k < e[-1]:
-            continue
-        gamma = max(zeta, 1e-12) * f_k
-        d = np.maximum(0.0, np.maximum(lo - f_k, f_k - hi))
-        near = d < 64.0 * gamma
-        worst = max(worst, float(np.max(width[near] / np.maximum(gamma / 4.0, d[near]))))
-    return worst
 
 
 def parse_assignment(text: str) -> tuple[str, str]:
@@ -201,7 +145,7 @@ class _BodyState:
     wt: WheelTransfer
     weight: np.ndarray  # |Wb|^2 and band of the paper's index on the grid (the comfort table)
     wk: np.ndarray  # |Wk|^2 on the grid (ISO 2631-1 vertical)
-    ms: dict  # coherence -> (Nv,) mean squares of the chosen definition
+    ms: Mapping  # coherence -> (Nv,) mean squares of the chosen definition (MeanSquares)
     index_weight: np.ndarray  # |W|^2 and band of the chosen definition on the grid
 
 
@@ -344,6 +288,10 @@ class Explorer:
         Grids and kernels kept (least recently used dropped). A kept grid may hold on to the
         stored kernel it borrows columns from (:mod:`railride.explore.kernels`, at least half of
         that kernel's columns): memory stays within about one more stored kernel.
+    workers : int
+        0 or 1 worker thread: it computes a new grid's own kernel columns while the caller
+        contracts the stored kernels, or contracts them while the caller goes on (two cores;
+        the same arithmetic).
     """
 
     def __init__(
@@ -354,6 +302,7 @@ class Explorer:
         *,
         cache_mib: float = 512.0,
         max_slots: int = 2,
+        workers: int = 1,
     ) -> None:
         if not isinstance(vehicle, Vehicle):
             raise TypeError(f"vehicle = {vehicle!r}: expected a railride.parameters.Vehicle")
@@ -362,6 +311,9 @@ class Explorer:
         self.speeds_m_s = np.asarray(speeds_m_s, dtype=float)
         self.cache_mib = float(cache_mib)
         self.max_slots = int(max_slots)
+        if workers not in (0, 1):
+            raise ValueError(f"workers = {workers!r}: expected 0 or 1 (threads)")
+        self._pool = ThreadPoolExecutor(1, "railride-explore") if workers else None
         self._slots: list[_Slot] = []
 
     # ------------------------------------------------------------------ validation
@@ -418,6 +370,7 @@ class Explorer:
         return None
 
     def _build_slot(self, model: Model, spectrum: str, dist: tuple) -> _Slot:
+        """A new grid and its kernel, kept (its own columns may still be computing)."""
         t0 = time.perf_counter()
         grid = ride_grid(model, v_min_m_s=float(self.speeds_m_s.min()))
         # the stored columns of the nodes this grid shares with the slots' grids (most recently
@@ -430,6 +383,7 @@ class Explorer:
             model.vehicle.wheelset_x,
             tuple(donors),
             cache_mib=self.cache_mib,
+            pool=self._pool,
         )
         slot = _Slot(
             grid,
@@ -504,7 +458,15 @@ class Explorer:
                 f"ride index definition = {definition!r}: expected one of {sorted(DEFINITIONS)}"
             )
         models = {"flexible": build_model(vehicle), "rigid": build_model(vehicle, 0, 0)}
-        table = modes(models["flexible"])  # refuses non-physical eigenvalues and damping
+        kept = list(self._slots)
+        try:
+            return self._evaluate(vehicle, models, point, spectrum, definition, overrides)
+        except BaseException:
+            self._slots[:] = kept  # nothing kept of a design that fails
+            modes(models["flexible"])  # its error first (non-physical eigenvalues or damping)
+            raise
+
+    def _evaluate(self, vehicle, models, point, spectrum, definition, overrides):
         row = {body: model.body_vector(point.x_m, point.y_m) for body, model in models.items()}
         dist = tuple(wheelset_distances(vehicle.wheelset_x).tolist())
         slots, rebuilt = self._slots_for(models, spectrum, dist)
@@ -524,19 +486,31 @@ class Explorer:
             rhs = contraction_rhs(both, slot.grid, slot.kernel.distances_m, weight[None, :])
             jobs.append((slot.kernel, rhs))
             shares.append((slot, names, wts))
+        # one pass over each stored kernel for every slot it serves (explore.kernels). On the
+        # fast path the worker contracts (one matrix product, without the GIL) while this
+        # thread goes on with the mode table and the app with its PSD, comfort table and floor
+        # map (they need no mean square); after a new grid this thread contracts the stored
+        # kernels while the worker computes the new columns, then contracts those
+        names = [n for _, n, _ in shares]
+        if self._pool is None:
+            mix = done(mean_squares, jobs, names)
+            mix.result()  # an error raises here
+        elif not rebuilt:
+            mix = self._pool.submit(mean_squares, jobs, names)
+        else:  # the stored kernels now; the worker's new columns there, once computed
+            got = mean_squares(jobs, names, self._pool)
+            mix = got if isinstance(got, Future) else done(dict, got)
+        table = modes(models["flexible"])  # refuses non-physical eigenvalues and damping
         bodies = {}
-        # one pass over each stored kernel for every slot it serves (explore.kernels)
-        for t, (slot, names, wts) in zip(contract_kernels(jobs), shares):
-            comp = t.reshape(t.shape[0], 2, 2, len(names))  # (speed, spectrum, part, output)
-            for j, (body, wt) in enumerate(zip(names, wts)):
-                ms = {c: mix_components(comp, c)[:, j] for c in trk.COHERENCE_MODELS}
+        for slot, names, wts in shares:
+            for body, wt in zip(names, wts):
                 bodies[body] = _BodyState(
                     models[body],
                     slot.grid,
                     wt,
                     slot.weight,
                     slot.wk,
-                    ms,
+                    MeanSquares(mix, body),
                     slot.index_weight(definition),
                 )
         overrides = {k: float(v) for k, v in overrides.items()}
