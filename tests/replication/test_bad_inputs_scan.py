@@ -4,8 +4,8 @@ KeyError, FileNotFoundError or pandas' EmptyDataError.
 Oracle: the documented contract of railride.replication.scan and .readings: a value of the
 wrong kind raises ParameterTypeError naming the argument; a value out of range (a y beyond
 the car's half-width, 1.69 m for the series-100 car's 3.38 m) or a file that is no scan raises
-ParameterError naming it; a y scan longer than the time limit raises ResourceError before any
-claim is evaluated (Y_SCAN_S_PER_VALUE each).
+ParameterError naming it; a y scan above the time or memory limit raises ResourceError before
+any claim is evaluated (Y_SCAN_S_PER_VALUE and Y_SCAN_BYTES_PER_VALUE each).
 """
 
 from __future__ import annotations
@@ -100,22 +100,28 @@ def test_values_out_of_range_are_refused_naming_the_limit(bank, claims):
         S.verdict_classes(pd.DataFrame())
 
 
-def test_a_y_scan_above_the_time_limit_is_refused_before_it_runs(bank, claims, monkeypatch):
+def test_a_y_scan_above_the_time_or_memory_limit_is_refused_before_it_runs(
+    bank, claims, monkeypatch
+):
     def ran(*args, **kwargs):  # a refusal evaluates nothing; a bug fails here, not in hours
         raise AssertionError("y_scan evaluated claims instead of refusing")
 
     monkeypatch.setattr(S, "evaluate_reading", ran)
-    n = 10_000  # 4 s each: 11 h
-    with pytest.raises(budget.ResourceError, match=r"y_values_m \(10000 values\): would take"):
+    monkeypatch.setattr(S, "evaluate_lanes", ran)
+    n = 10_000  # 2.5 MB each: 25 GB
+    with pytest.raises(budget.ResourceError, match=r"y_values_m \(10000 values\): needs about 25"):
         S.y_scan(bank, RD.Reading(), claims, [1.0] * n)
+    three = [1.0, 1.2, 1.4]
     limit_min = S.Y_SCAN_S_PER_VALUE * 3 / 60  # three values: just above the limit, refused
-    with budget.limits(max_minutes=limit_min * 0.999), pytest.raises(budget.ResourceError):
-        S.y_scan(bank, RD.Reading(), claims, [1.0, 1.2, 1.4])
-    with (
-        budget.limits(max_minutes=limit_min * 1.001),
-        pytest.raises(AssertionError, match="evaluated claims"),
+    limit_gb = S.Y_SCAN_BYTES_PER_VALUE * 3 / 1e9
+    for over, under in (
+        ({"max_minutes": limit_min * 0.999}, {"max_minutes": limit_min * 1.001}),
+        ({"max_memory_gb": limit_gb * 0.999}, {"max_memory_gb": limit_gb * 1.001}),
     ):
-        S.y_scan(bank, RD.Reading(), claims, [1.0, 1.2, 1.4])  # just under: it runs
+        with budget.limits(**over), pytest.raises(budget.ResourceError):
+            S.y_scan(bank, RD.Reading(), claims, three)
+        with budget.limits(**under), pytest.raises(AssertionError, match="evaluated claims"):
+            S.y_scan(bank, RD.Reading(), claims, three)  # just under: it runs
 
 
 def test_y_scan_reports_progress_per_value(bank, claims, monkeypatch):

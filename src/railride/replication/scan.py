@@ -397,10 +397,16 @@ def _check_bank_reading(bank: object, reading: object) -> None:
     )
 
 
-#: Time of :func:`y_scan` per side-wall position, s: every claim evaluated again, measured
-#: 3.4 s on a loaded 2-core machine (with ``deps`` only the claims that read a side-wall
-#: point move, so this is an upper bound).
-Y_SCAN_S_PER_VALUE = 4.0
+#: Time of :func:`y_scan` per side-wall position, s, an upper bound: the sweep and PSD claims
+#: are evaluated for every y at once (lanes), measured 4.2-7.4 ms per value on a quiet
+#: 2-core machine (10-1000 values, the default reading, every claim moving); 0.02 s leaves a
+#: factor ~3 for a loaded one. (It was 4 s, from before the lanes: 1000 values, ~5 s of work,
+#: were refused as "about 1.1 h".)
+Y_SCAN_S_PER_VALUE = 0.02
+#: Memory of :func:`y_scan` per side-wall position, bytes, an upper bound: the lanes hold every
+#: y's contexts and arrays at once, measured 1.6-1.75 MB per value (peak resident set over the
+#: bank's, 170-1000 values).
+Y_SCAN_BYTES_PER_VALUE = 2.5e6
 #: Memory of a scan table read by :func:`read_scan`, bytes per row and column (text cells).
 SCAN_BYTES_PER_CELL = 80.0
 
@@ -677,7 +683,8 @@ def y_scan(
     railride._checks.ParameterError
         A bank, reading or claims table of the wrong type (:class:`ParameterTypeError`), a y
         outside ``0 <= y <= width/2`` of the reading's car, or more values than the time limit
-        allows (:class:`railride.budget.ResourceError`, :data:`Y_SCAN_S_PER_VALUE` each).
+        allows (:class:`railride.budget.ResourceError`, :data:`Y_SCAN_S_PER_VALUE` and
+        :data:`Y_SCAN_BYTES_PER_VALUE` each).
     """
     _check_bank_reading(bank, reading)
     check_instance("claims", claims, pd.DataFrame, "the claims table (load_claims())")
@@ -685,7 +692,7 @@ def y_scan(
     ys = check_array_1d("y_values_m", y_values_m, 0.0, half, "m")
     budget.check(
         f"y_values_m ({ys.size} values)",
-        0.0,
+        Y_SCAN_BYTES_PER_VALUE * ys.size,
         Y_SCAN_S_PER_VALUE * ys.size,
         f"{ys.size} side-wall positions x the claims that read them",
     )
