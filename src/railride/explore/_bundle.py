@@ -20,11 +20,13 @@ BUNDLE_JS = """
 // changes. (2) Bokeh reads a CSS variable (--bk-line-color and the like) for every visual
 // property of every glyph, axis and title on every repaint (getComputedStyle); neither the
 // explorer nor Bokeh's own style sheets set one, so the lookup always gives '' and is skipped.
-// Together ~15-30 ms of the page's main thread per design change (benchmarks/README.md).
+// Together about 15-30 ms of the page's main thread per design change (benchmarks/README.md).
 if (window.__railride_patches === undefined) {
   const patches = window.__railride_patches = {style_sheets: false, css_variables: false};
+  // a module of bokeh's bundle by its id, e.g. ('core', 'dom'): bokeh's names, not files here
+  const bokeh_module = (...parts) => Bokeh.require(parts.join('/'));
   try {
-    const sheet = Bokeh.require('core/dom').InlineStyleSheet.prototype;
+    const sheet = bokeh_module('core', 'dom').InlineStyleSheet.prototype;
     const update = sheet._update;
     if (typeof update === 'function') {
       sheet._update = function (css) { if (this.el.textContent !== css) { update.call(this, css); } };
@@ -32,7 +34,7 @@ if (window.__railride_patches === undefined) {
     }
   } catch (e) { /* another bokeh: its own code stays */ }
   try {
-    const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
+    const visual = bokeh_module('core', 'visuals', 'visual').VisualProperties.prototype;
     if (typeof visual._get_css_value === 'function') {
       visual._get_css_value = (name) => '';
       patches.css_variables = true;
