@@ -193,7 +193,7 @@ def scatter(n_seeds=40, record_s=120.0):
                 var = simulate.ms_variance_gaussian(f, ga + gb, record_s)
                 name = "(1/T) int G^2"
             formula = np.sqrt(var) / ms
-            # the standard deviation of n_seeds samples is itself uncertain by ~1/sqrt(2(n-1))
+            # the standard deviation of n_seeds samples is itself uncertain by about 1/sqrt(2(n-1))
             cells = [f"{m:.4f} / {e:.4f}" for m, e in zip(measured, formula)]
             print(f"| {coherence} | {method} | {name} | " + " | ".join(cells) + " |")
     print(

@@ -233,7 +233,7 @@ def _rigid_body_on_a_rigid_base(v, f, v_m_s):
 
 
 #: Primary and contact springs this much stiffer, bogies and wheelsets this much lighter. The
-#: closed form neglects terms of relative size ~3/STIFF (measured 3.2e-2, 3.2e-3, 3.1e-4 at
+#: closed form neglects terms of relative size about 3/STIFF (measured 3.2e-2, 3.2e-3, 3.1e-4 at
 #: 1e2, 1e3, 1e4); stiffer still, the pole-residue evaluation used by the figures loses accuracy
 #: (8e-5 at 1e4, a factor 26 at 1e6: the eigenvector matrix becomes ill-conditioned). rtol 1e-3,
 #: and atol 1e-9 of the largest value: at the averaging anti-peaks (Eqs. 32-33) the PSD cancels
