@@ -13,8 +13,8 @@ bit (the same operations per element, in the same order; ``tests/replication/tes
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -393,28 +393,56 @@ def evaluate_psd_lanes(
         As :func:`evaluate_lanes`: claim id -> (formatted value per lane, pass per lane,
         error per lane, the touched parts of the context).
     """
+    groups: dict[int, list[int]] = {}
+    for k, c in enumerate(lanes):
+        groups.setdefault(id(c._vehicle), []).append(k)
+    blocks = [ks[i : i + block] for ks in groups.values() for i in range(0, len(ks), block)]
+    return _evaluate_blocks(lanes, items, blocks, PsdLanes)
+
+
+def _evaluate_blocks(
+    lanes: Sequence[ReadingContext],
+    items: Sequence[tuple],
+    blocks: Sequence[Sequence[int]],
+    make: Callable[[list[ReadingContext]], Any],
+) -> dict[str, tuple[list[str], np.ndarray, np.ndarray, tuple[str, ...]]]:
+    """Each claim's measure on one lane context per block of ``lanes`` (``make``, e.g.
+    :class:`LaneContext`), judged lane by lane; the results in the order of ``lanes``.
+
+    Parameters
+    ----------
+    lanes : sequence of ReadingContext
+        The contexts.
+    items : sequence of tuple
+        Parsed claims ``(id, measure, paper values, op, tolerance)``.
+    blocks : sequence of sequence of int
+        Indices into ``lanes``, each lane in one block.
+    make : callable
+        A lane context from the block's contexts.
+
+    Returns
+    -------
+    dict
+        As :func:`evaluate_lanes`.
+    """
     n = len(lanes)
     fmt: dict[str, list] = {cid: [None] * n for cid, *_ in items}
     oks = {cid: np.zeros(n, bool) for cid, *_ in items}
     errs = {cid: np.zeros(n) for cid, *_ in items}
     touched: dict[str, set] = {cid: set() for cid, *_ in items}
-    groups: dict[int, list[int]] = {}
-    for k, c in enumerate(lanes):
-        groups.setdefault(id(c._vehicle), []).append(k)
-    for ks_all in groups.values():
-        for start in range(0, len(ks_all), block):
-            ks = ks_all[start : start + block]
-            ctx = PsdLanes([lanes[k] for k in ks])
-            for cid, fn, ref, op, tol in items:
-                ctx.touched = set()
-                values = np.asarray(fn(ctx))
-                ok, err = judge_lanes(values, ref, op, tol)
-                rows = values.tolist() if values.ndim == 2 else values
-                for j, k in enumerate(ks):
-                    fmt[cid][k] = _fmt(rows[j])
-                oks[cid][ks] = ok
-                errs[cid][ks] = err
-                touched[cid] |= ctx.touched
+    for block in blocks:
+        ks = list(block)
+        ctx = make([lanes[k] for k in ks])
+        for cid, fn, ref, op, tol in items:
+            ctx.touched = set()
+            values = np.asarray(fn(ctx))
+            ok, err = judge_lanes(values, ref, op, tol)
+            rows = values.tolist() if values.ndim == 2 else values
+            for j, k in enumerate(ks):
+                fmt[cid][k] = _fmt(rows[j])
+            oks[cid][ks] = ok
+            errs[cid][ks] = err
+            touched[cid] |= ctx.touched
     return {cid: (fmt[cid], oks[cid], errs[cid], tuple(sorted(touched[cid]))) for cid in fmt}
 
 
@@ -453,24 +481,8 @@ def evaluate_lanes(
         Claim id -> (formatted value per lane, pass per lane (bool array), error per lane
         (float array), the touched parts of the context).
     """
-    out: dict[str, tuple[list[str], list, list, set]] = {
-        cid: ([], [], [], set()) for cid, *_ in items
-    }
-    for start in range(0, len(lanes), block):
-        ctx = LaneContext(lanes[start : start + block])
-        for cid, fn, ref, op, tol in items:
-            ctx.touched = set()
-            values = np.asarray(fn(ctx))
-            ok, err = judge_lanes(values, ref, op, tol)
-            fmt, oks, errs, touched = out[cid]
-            fmt.extend(_fmt(v) for v in (values.tolist() if values.ndim == 2 else values))
-            oks.append(ok)
-            errs.append(err)
-            touched |= ctx.touched
-    return {
-        cid: (fmt, np.concatenate(oks), np.concatenate(errs), tuple(sorted(t)))
-        for cid, (fmt, oks, errs, t) in out.items()
-    }
+    blocks = [range(i, min(i + block, len(lanes))) for i in range(0, len(lanes), block)]
+    return _evaluate_blocks(lanes, items, blocks, LaneContext)
 
 
 def prefetch_sweep_parts(contexts: Sequence[ReadingContext], body: str) -> None:
