@@ -26,9 +26,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/items.smk"
 include: "workflow/rules/figures.smk"
-include: "workflow/rules/readings.smk"
 include: "workflow/rules/validation.smk"
-include: "workflow/rules/report.smk"
 include: "workflow/rules/studies.smk"  # separate targets (README "Design studies")
 
 
@@ -37,5 +35,3 @@ rule all:
     default_target: True
     input:
         ALL_TARGETS,
-        rules.readings.output,
-        "results/validation.html",
