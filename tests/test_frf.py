@@ -4,7 +4,7 @@ form, and a single-degree-of-freedom closed form."""
 import numpy as np
 import pytest
 
-from railride.frf import PoleResidue, modes, output_frf, receptance
+from railride.frf import PoleResidue, min_cost_assignment, modes, output_frf, receptance
 from railride.model import build_model
 
 
@@ -337,3 +337,48 @@ def test_modes_far_below_1_hz_keep_their_frequency(vehicle):
     expected = np.sqrt(4 * soft.ks / soft.mc) / (2 * np.pi)
     assert len(bounce) == 1 and expected < 1e-2
     assert bounce.f_undamped_hz.iloc[0] == pytest.approx(expected, rel=soft.ks / soft.kp)
+
+
+def test_min_cost_assignment_equals_scipy_on_random_matrices():
+    """Oracle: scipy.optimize.linear_sum_assignment (an independent implementation of the same
+    problem). The least total cost must agree to round-off of the sums (costs <= 1, at most 14
+    terms: 1e-12); integer costs make many optimal assignments tie, where only the total and
+    the one-column-per-row property are defined."""
+    from scipy.optimize import linear_sum_assignment
+
+    rng = np.random.default_rng(7)
+    for trial in range(400):
+        n = int(rng.integers(1, 12))
+        m = n + int(rng.integers(0, 4))
+        cost = rng.random((n, m)) if trial % 2 else rng.integers(0, 3, (n, m)).astype(float)
+        r_ref, c_ref = linear_sum_assignment(cost)
+        rows, cols = min_cost_assignment(cost)
+        assert list(rows) == list(range(n))
+        assert len(set(cols.tolist())) == n and cols.min() >= 0 and cols.max() < m
+        assert abs(cost[rows, cols].sum() - cost[r_ref, c_ref].sum()) < 1e-12
+        if trial % 2:  # continuous costs: the optimum is unique (almost surely)
+            assert cols.tolist() == c_ref.tolist()
+
+
+@pytest.mark.parametrize("cost", [np.zeros((3, 2)), np.zeros(3), np.full((2, 2), np.nan)])
+def test_min_cost_assignment_refuses_bad_shapes(cost):
+    with pytest.raises(ValueError, match="cost"):
+        min_cost_assignment(cost)
+
+
+def test_modes_do_not_import_scipy_optimize():
+    """Naming the modes is done without scipy.optimize (0.1-0.3 s to import in every
+    workflow job)."""
+    import subprocess
+    import sys
+
+    from conftest import VEHICLE_CSV
+
+    code = (
+        "import sys; from railride.parameters import load_vehicle; from railride.model import "
+        f"build_model; from railride.frf import modes; v = load_vehicle({str(VEHICLE_CSV)!r}); "
+        "print(len(modes(build_model(v))), 'scipy.optimize' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    n_modes, imported = out.stdout.split()
+    assert int(n_modes) > 0 and imported == "False", out.stderr

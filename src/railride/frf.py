@@ -334,6 +334,74 @@ def _mode_name(model: Model, shape: np.ndarray) -> str:
     return best
 
 
+def min_cost_assignment(cost: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and columns of a minimum-cost assignment (each row to a different column).
+
+    The shortest augmenting path method with row and column potentials (the Hungarian method
+    in its O(n^2 m) form): one row added at a time, the columns' reduced costs updated as
+    arrays. It pairs the undamped modes with the damped poles in :func:`modes`, where the
+    matrices are 2n x 2n for n degrees of freedom, and saves importing ``scipy.optimize``
+    (0.1-0.3 s) in every process that names modes; the same problem as
+    ``scipy.optimize.linear_sum_assignment``, checked against it in the tests.
+
+    Parameters
+    ----------
+    cost : array_like (n, m), n <= m
+        Finite costs, any unit.
+
+    Returns
+    -------
+    rows, cols : ndarray of int (n,)
+        ``rows`` is ``0, ..., n - 1``; row ``rows[k]`` is assigned column ``cols[k]``, and the
+        sum of ``cost[rows, cols]`` is the least over all assignments.
+
+    Raises
+    ------
+    ValueError
+        If ``cost`` is not a 2-D array with no more rows than columns, or not finite.
+    """
+    a = np.asarray(cost, dtype=float)
+    if a.ndim != 2 or a.shape[0] > a.shape[1] or not np.all(np.isfinite(a)):
+        raise ValueError(
+            f"cost: expected a finite 2-D array with rows <= columns, got shape {a.shape}"
+        )
+    n, m = a.shape
+    u = np.zeros(n)  # row potentials
+    v = np.zeros(m + 1)  # column potentials; column m is the virtual start column
+    owner = np.full(m + 1, -1)  # row assigned to each column (-1: free)
+    for i in range(n):
+        owner[m] = i
+        j0 = m
+        min_red = np.full(m, np.inf)  # least reduced cost to reach each column
+        way = np.full(m, -1)  # the column before it on that path
+        used = np.zeros(m + 1, dtype=bool)
+        while True:
+            used[j0] = True
+            i0 = owner[j0]
+            free = ~used[:m]
+            red = a[i0] - u[i0] - v[:m]
+            better = free & (red < min_red)
+            min_red[better] = red[better]
+            way[better] = j0
+            j1 = int(np.flatnonzero(free)[np.argmin(min_red[free])])
+            delta = min_red[j1]
+            done = np.flatnonzero(used)
+            u[owner[done]] += delta
+            v[done] -= delta
+            min_red[free] -= delta
+            j0 = j1
+            if owner[j0] < 0:
+                break
+        while j0 != m:  # augment along the path back to the start column
+            j1 = way[j0]
+            owner[j0] = owner[j1]
+            j0 = j1
+    cols = np.empty(n, dtype=int)
+    taken = np.flatnonzero(owner[:m] >= 0)
+    cols[owner[taken]] = taken
+    return np.arange(n), cols
+
+
 def modes(model: Model) -> pd.DataFrame:
     """Natural frequencies, damping ratios and names of all modes of the model.
 
@@ -381,9 +449,7 @@ def modes(model: Model) -> pd.DataFrame:
         num = np.abs(phi.T @ mass @ v) ** 2
         mac[:, j] = num / (np.einsum("ij,ij->j", phi, mass @ phi) * np.real(np.conj(v) @ mass @ v))
     rows_dup = np.concatenate([np.arange(n), np.arange(n)])
-    from scipy.optimize import linear_sum_assignment  # only for mode naming; ~0.1 s to import
-
-    ri, ci = linear_sum_assignment(1.0 - mac[rows_dup])
+    ri, ci = min_cost_assignment(1.0 - mac[rows_dup])
     assigned: dict[int, list[int]] = {}
     for r, c in zip(rows_dup[ri], ci):
         assigned.setdefault(int(r), []).append(cols[c])
