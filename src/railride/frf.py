@@ -393,7 +393,7 @@ def min_cost_assignment(cost: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
             if owner[j0] < 0:
                 break
         while j0 != m:  # augment along the path back to the start column
-            j1 = way[j0]
+            j1 = int(way[j0])
             owner[j0] = owner[j1]
             j0 = j1
     cols = np.empty(n, dtype=int)
