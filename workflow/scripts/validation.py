@@ -14,7 +14,7 @@ a stale verdict behind; an empty identified set stops it too, with that message.
 """
 
 from _common import save_figure, start_log, write_csv, write_text  # noqa: I001
-from _draw import freeze_layout
+from _draw import freeze_layout, share_text_metrics
 from _pages import write_validation, write_verdict
 
 import time
@@ -24,6 +24,8 @@ import numpy as np
 import pandas as pd
 
 matplotlib.use("Agg")
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from railride import progress
 from railride.parameters import load_points, load_vehicle
@@ -129,7 +131,12 @@ with matplotlib.rc_context(fname=sm.input.style):
     labels = pd.read_csv(sm.input.claim_labels, keep_default_na=False)
     short = dict(zip(labels["id"], labels["label"]))
     fig = PS.readings_scan(matrix, short)
-    freeze_layout(fig)  # one layout for both files, not one per save
+    # one layout for both files, not one per save, made on the PNG's canvas and dpi so that
+    # the PNG reuses its text measures (the 68 row labels: ~0.2 s), as _draw.draw does
+    share_text_metrics()
+    FigureCanvasAgg(fig)
+    fig.set_dpi(matplotlib.rcParams["savefig.dpi"])
+    freeze_layout(fig)
     save_figure(fig, [sm.output.png, sm.output.pdf])
 t1 = time.process_time()
 write_validation(sm, log, scan, default, section, headline)
