@@ -27,6 +27,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/items.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/study_sheets.smk"
 include: "workflow/rules/studies.smk"  # separate targets (README "Design studies")
 
 

@@ -11,33 +11,14 @@
 # Each rule declares threads and resources (mem_mb, runtime in minutes) so that the same
 # workflow runs with `--cores 2` or through an executor plugin (`--profile workflow/profiles/slurm`).
 
-import yaml
-
-from railride.sensitivity import load_sheet as _load_sensitivity_sheet
-from railride.studies import load_study as _load_study
-
-STUDIES_CFG = config.get("studies", {})
 STUDY_LIB = LIB_COMPUTE + [
     f"src/railride/{m}.py" for m in ("studies", "floormap", "charts", "sensitivity")
 ]
-STUDY_SCHEMA = "../schemas/study.schema.yaml"
-STUDIES = {}
-for _name in STUDIES_CFG.get("sheets", []):
-    _sheet = f"config/studies/{_name}.yaml"
-    validate(yaml.safe_load(open(_sheet)), STUDY_SCHEMA)
-    # every scenario's files, keys and values, checked before any job runs
-    STUDIES[_name] = _load_study(_sheet)
-SENSITIVITY_SHEET = STUDIES_CFG.get("sensitivity")
-if SENSITIVITY_SHEET:
-    validate(
-        yaml.safe_load(open(SENSITIVITY_SHEET)), "../schemas/sensitivity.schema.yaml"
-    )
-    SENSITIVITY = _load_sensitivity_sheet(SENSITIVITY_SHEET)
 STUDY_FIGURE = ["png", "pdf"]
 
 
 wildcard_constraints:
-    study="|".join(STUDIES) or "no-study",
+    study="|".join(STUDY_NAMES) or "no-study",
     scenario="[A-Za-z0-9][A-Za-z0-9_.-]*",
     shard="[0-9]+",
 
@@ -46,7 +27,7 @@ rule study_scenario:
     """One scenario of a design study sheet: its ride-index sweep."""
     input:
         sheet="config/studies/{study}.yaml",
-        files=lambda wc: sorted(set(STUDIES[wc.study].scenario(wc.scenario).files)),
+        files=lambda wc: sorted(set(study(wc.study).scenario(wc.scenario).files)),
         lib=STUDY_LIB,
     output:
         sweep="results/studies/{study}/{scenario}/sweep.csv",
@@ -71,7 +52,7 @@ rule study_summary:
         sweeps=lambda wc: expand(
             "results/studies/{study}/{scenario}/sweep.csv",
             study=wc.study,
-            scenario=STUDIES[wc.study].names,
+            scenario=study(wc.study).names,
         ),
         style=STYLE,
         plot_lib=LIB_PLOT,
@@ -92,7 +73,7 @@ rule study_summary:
         "../scripts/study.py"
 
 
-for _name in STUDIES:
+for _name in STUDY_NAMES:
 
     rule:
         f"""The design study {_name} (target: config/studies/{_name}.yaml)."""
@@ -198,7 +179,7 @@ if SENSITIVITY_SHEET:
     rule sensitivity_shard:
         """One shard of the sensitivity design, evaluated (the part an executor spreads)."""
         input:
-            **{**VEHICLE_INPUTS, **dict(SENSITIVITY.files)},
+            unpack(sensitivity_inputs),
             sheet=SENSITIVITY_SHEET,
             design=rules.sensitivity_design.output.design,
             study_lib=STUDY_LIB,
@@ -214,9 +195,13 @@ if SENSITIVITY_SHEET:
         resources:
             mem_mb=1000,
             # budget 0.2 s a scenario (measured ~7 ms in a shard job, benchmarks/README.md)
-            runtime=max(5, int(SENSITIVITY.size / SENSITIVITY.shards * 0.2 / 60) + 5),
+            runtime=lambda wc: max(
+                5,
+                int(sensitivity_sheet().size / sensitivity_sheet().shards * 0.2 / 60)
+                + 5,
+            ),
         params:
-            shards=SENSITIVITY.shards,
+            shards=lambda wc: sensitivity_sheet().shards,
             spectrum=config["spectrum"],
         script:
             "../scripts/sensitivity.py"
@@ -226,9 +211,9 @@ if SENSITIVITY_SHEET:
         input:
             sheet=SENSITIVITY_SHEET,
             design=rules.sensitivity_design.output.design,
-            shards=expand(
+            shards=lambda wc: expand(
                 "results/studies/sensitivity/shards/{shard}.csv",
-                shard=range(SENSITIVITY.shards),
+                shard=range(sensitivity_sheet().shards),
             ),
             style=STYLE,
             plot_lib=LIB_PLOT,
@@ -260,7 +245,7 @@ if SENSITIVITY_SHEET:
 rule studies:
     """Every design study (target; not part of the default target)."""
     input:
-        [f"results/studies/{s}/summary.png" for s in STUDIES],
+        [f"results/studies/{s}/summary.png" for s in STUDY_NAMES],
         rules.floor_map.output.png,
         rules.charts.output.frequency_png,
         rules.charts.output.damping_png,
