@@ -558,7 +558,7 @@ def _speeds(step: float) -> np.ndarray:
 #: The default reading: :func:`railride.replication.selection.choose_default` on the full scan
 #: of every claim of data/targets/claims.csv (identification first: inside the readings that
 #: reproduce the identification claims, the fewest departures from the preferred levels, then
-#: the smallest identification error). The workflow's ``readings`` rule recomputes it and stops
+#: the smallest identification error). The workflow's ``validation`` rule recomputes it and stops
 #: if it differs, so that this constant, the claims' ``expected`` and ``verdict`` columns and the
 #: tests cannot drift from the scan. It is every preferred level on the paper's 1 m/s grid.
 DEFAULT_READING = Reading()

@@ -21,7 +21,7 @@ _IDENT_NAMES = {"F_rigid_298": "F rigid", "F_flexible_298": "F flexible", "F_rat
 
 @dataclass
 class ScanSummary:
-    """Everything the scan's pages show, computed by the workflow's ``readings`` rule.
+    """Everything the scan's pages show, computed by the workflow's ``validation`` rule (the readings scan).
 
     Attributes
     ----------
