@@ -13,6 +13,13 @@ the claims' ``verdict`` and ``expected`` columns), so that a changed claim or mo
 a stale verdict behind; an empty identified set stops it too, with that message.
 """
 
+import gc
+
+# No cyclic garbage collection while the libraries are imported (they make next to no cyclic
+# garbage); their objects are then frozen out of the collected generations, so that the
+# scan's collections do not walk them again (as workflow/scripts/figure.py does).
+gc.disable()
+
 from _common import save_figure, start_log, write_csv, write_text  # noqa: I001
 from _draw import freeze_layout, share_text_metrics
 from _pages import write_validation, write_verdict
@@ -39,6 +46,8 @@ from railride.replication import selection as SE
 from railride.replication.claims import load_claims
 from railride.replication.readings import PIPELINE_READING, all_readings
 
+gc.freeze()
+gc.enable()
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = start_log(sm)
 t0 = time.process_time()
