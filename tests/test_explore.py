@@ -192,6 +192,30 @@ def test_a_design_change_reaches_the_page_in_one_bundle(explorer):
     np.testing.assert_array_equal(app.bundle.data["values"][0][c["o"] : c["o"] + c["n"]], index)
 
 
+def test_websocket_frames_leave_without_nagles_delay():
+    """Tornado leaves Nagle's algorithm on for WebSockets: a Bokeh message's later frames then
+    wait for the browser's delayed acknowledgement (40 ms). The server turns it off on every
+    connection before Bokeh's ``open`` runs, and patches Bokeh once however often asked."""
+    from bokeh.server.views.ws import WSHandler
+
+    from railride.explore import server
+
+    calls = []
+
+    class Handler:
+        def set_nodelay(self, value):
+            calls.append(("nodelay", value))
+
+    opened = server._opened_without_nagle(lambda self, *a: calls.append(("open", a)))
+    opened(Handler(), "token")
+    assert calls == [("nodelay", True), ("open", ("token",))]
+    server.no_nagle()
+    patched = WSHandler.open
+    server.no_nagle()
+    assert WSHandler.open is patched
+    assert not hasattr(patched.__wrapped__, "__wrapped__")  # bokeh's own open, wrapped once
+
+
 def test_mode_line_labels_share_one_label_per_cluster():
     # four bogie modes within 0.2 Hz near 8 Hz, the 1st bending alone at 10.2 Hz
     f = np.array([8.0, 8.1, 8.16, 8.16, 10.18])

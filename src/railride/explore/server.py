@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+import functools
 import sys
 from collections.abc import Callable
 
@@ -15,7 +16,35 @@ from ..parameters import Vehicle
 from .app import ExplorerApp
 from .engine import Explorer, state_from_query
 
-__all__ = ["make_application", "serve"]
+__all__ = ["make_application", "no_nagle", "serve"]
+
+
+def no_nagle() -> None:
+    """Send the explorer's WebSocket frames at once (``TCP_NODELAY`` on every connection).
+
+    Tornado leaves Nagle's algorithm on for WebSockets and Bokeh does not turn it off. A Bokeh
+    message is several frames written one after the other (header, metadata, content,
+    buffers): with Nagle's algorithm a small frame waits until the one before it is
+    acknowledged, and the browser delays that acknowledgement (40 ms on Linux). A design
+    change's bundle reached the page 40 ms late in about half of the key presses measured
+    (benchmarks/README.md, explorer, fourth pass). Patches Bokeh's ``WSHandler.open`` of
+    this process once; idempotent.
+    """
+    from bokeh.server.views.ws import WSHandler
+
+    if not hasattr(WSHandler.open, "__wrapped__"):
+        WSHandler.open = _opened_without_nagle(WSHandler.open)  # type: ignore[method-assign]
+
+
+def _opened_without_nagle(opened: Callable) -> Callable:
+    """``opened`` (a WebSocket handler's ``open``), turning Nagle's algorithm off first."""
+
+    @functools.wraps(opened)
+    def open_without_nagle(self, *args, **kwargs):
+        self.set_nodelay(True)
+        return opened(self, *args, **kwargs)
+
+    return open_without_nagle
 
 
 def make_application(explorer: Explorer, spectrum: str = "fra6") -> Application:
@@ -96,6 +125,7 @@ def serve(
     # the explorer's worker thread gets the GIL within 0.5 ms, not Python's 5 ms: its matrix
     # product (without the GIL) starts while this thread builds the page's tables
     sys.setswitchinterval(5e-4)
+    no_nagle()
     explorer = Explorer(vehicle, points)
     first = next(iter(points.values()), None) or explorer.custom_point(vehicle.L / 2, 0.0)
     explorer.evaluate({}, first, spectrum)  # grid and kernel ready before the first page
