@@ -13,6 +13,7 @@ the whole module.
 
 from __future__ import annotations
 
+import functools
 import html
 import json
 import os
@@ -192,7 +193,7 @@ def test_a_design_change_reaches_the_page_in_one_bundle(explorer):
     np.testing.assert_array_equal(app.bundle.data["values"][0][c["o"] : c["o"] + c["n"]], index)
 
 
-def test_websocket_frames_leave_without_nagles_delay():
+def test_websocket_frames_leave_without_nagles_delay(monkeypatch):
     """Tornado leaves Nagle's algorithm on for WebSockets: a Bokeh message's later frames then
     wait for the browser's delayed acknowledgement (40 ms). The server turns it off on every
     connection before Bokeh's ``open`` runs, and patches Bokeh once however often asked."""
@@ -206,14 +207,34 @@ def test_websocket_frames_leave_without_nagles_delay():
         def set_nodelay(self, value):
             calls.append(("nodelay", value))
 
-    opened = server._opened_without_nagle(lambda self, *a: calls.append(("open", a)))
-    opened(Handler(), "token")
+    def bokeh_open(self, *args):
+        calls.append(("open", args))
+
+    # bokeh's own open stood in for by a recorder, decorated as bokeh's is (web.authenticated)
+    monkeypatch.setattr(WSHandler, "open", functools.wraps(bokeh_open)(bokeh_open))
+    server.no_nagle()
+    server.no_nagle()
+    WSHandler.open(Handler(), "token")
     assert calls == [("nodelay", True), ("open", ("token",))]
-    server.no_nagle()
-    patched = WSHandler.open
-    server.no_nagle()
-    assert WSHandler.open is patched
-    assert not hasattr(patched.__wrapped__, "__wrapped__")  # bokeh's own open, wrapped once
+
+
+def test_startup_objects_are_left_out_of_later_collections():
+    """A full collection walks every tracked object: the server's ~160,000 from start-up made
+    it a 60-100 ms pause. Frozen, they are not walked (the permanent generation counts them),
+    and what is made afterwards still is."""
+    import gc
+
+    from railride.explore import server
+
+    try:
+        frozen = server.freeze_startup_objects()
+        assert frozen == gc.get_freeze_count() > 10_000  # this process imported bokeh, pandas
+        later = [[] for _ in range(100)]
+        tracked = gc.get_objects()
+        assert len(tracked) < frozen  # the frozen ones are not among those walked
+        assert any(x is later[0] for x in tracked)
+    finally:
+        gc.unfreeze()
 
 
 def test_mode_line_labels_share_one_label_per_cluster():

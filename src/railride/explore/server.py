@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import functools
+import gc
 import sys
 from collections.abc import Callable
 
@@ -16,7 +17,28 @@ from ..parameters import Vehicle
 from .app import ExplorerApp
 from .engine import Explorer, state_from_query
 
-__all__ = ["make_application", "no_nagle", "serve"]
+__all__ = ["freeze_startup_objects", "make_application", "no_nagle", "serve"]
+
+
+def freeze_startup_objects() -> int:
+    """Leave the objects made so far out of every later garbage collection (``gc.freeze``).
+
+    Bokeh, pandas and the engine leave ~160,000 objects that the cyclic collector tracks
+    and that live as long as the server: a full (generation-2) collection walked them all,
+    a 60-100 ms pause of the server that, when it fell into a design change, delayed its
+    repaint by as much (benchmarks/README.md, explorer, fourth pass). After the freeze a full
+    collection walks only the sessions' own objects (~6,000 a page: 1-6 ms). Frozen objects
+    are never collected as cycles (their reference counts still free them): call this once,
+    after start-up.
+
+    Returns
+    -------
+    int
+        The number of objects frozen.
+    """
+    gc.collect()
+    gc.freeze()
+    return gc.get_freeze_count()
 
 
 def no_nagle() -> None:
@@ -32,7 +54,7 @@ def no_nagle() -> None:
     """
     from bokeh.server.views.ws import WSHandler
 
-    if not hasattr(WSHandler.open, "__wrapped__"):
+    if not getattr(WSHandler.open, "_railride_no_nagle", False):
         WSHandler.open = _opened_without_nagle(WSHandler.open)  # type: ignore[method-assign]
 
 
@@ -44,6 +66,7 @@ def _opened_without_nagle(opened: Callable) -> Callable:
         self.set_nodelay(True)
         return opened(self, *args, **kwargs)
 
+    open_without_nagle._railride_no_nagle = True  # type: ignore[attr-defined]
     return open_without_nagle
 
 
@@ -129,6 +152,9 @@ def serve(
     explorer = Explorer(vehicle, points)
     first = next(iter(points.values()), None) or explorer.custom_point(vehicle.L / 2, 0.0)
     explorer.evaluate({}, first, spectrum)  # grid and kernel ready before the first page
+    import bokeh.server.views.ws  # noqa: F401 (its objects frozen with the rest)
+
+    freeze_startup_objects()
     try:
         server = Server(
             {"/": make_application(explorer, spectrum)},
