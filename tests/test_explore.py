@@ -396,6 +396,34 @@ return [roots.length, out];
     assert found[0] > 10 and found[1] == []  # Bokeh's views were searched; none sets one
 
 
+def test_sliders_are_not_compositor_layers(page):
+    """noUiSlider makes each slider's bar and handle a compositor layer (``will-change:
+    transform``, ``backface-visibility: hidden``): 29 of the page's 46, all re-layerized in
+    every frame. The sliders' style sheet turns both off, on every slider of the page."""
+    styles = js(
+        page,
+        r"""
+const out = [];
+const roots = [document, ...[...document.querySelectorAll('*')].filter((e) => e.shadowRoot)
+  .map((e) => e.shadowRoot)];
+for (let i = 0; i < roots.length; i++) {
+  for (const e of roots[i].querySelectorAll('*')) {
+    if (e.shadowRoot && !roots.includes(e.shadowRoot)) { roots.push(e.shadowRoot); }
+  }
+  for (const e of roots[i].querySelectorAll('.noUi-origin, .noUi-connect, .noUi-handle')) {
+    const c = getComputedStyle(e);
+    out.push([c.willChange, c.backfaceVisibility]);
+  }
+}
+return [roots.filter((r) => r.querySelector && r.querySelector('.noUi-target')).length, out];
+""",
+    )
+    sliders, found = styles
+    assert sliders >= 10  # ks, cs, kp, cp, the modes, x, y, the PSD's speed, the speed range
+    assert len(found) >= 3 * sliders
+    assert {tuple(x) for x in found} == {("auto", "visible")}
+
+
 def test_bad_value_is_refused_and_changes_nothing(page, vehicle):
     before = state(page)
     names = [

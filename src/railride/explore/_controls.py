@@ -7,10 +7,26 @@ from typing import Any
 
 import numpy as np
 from bokeh.layouts import column, row
+from bokeh.models import InlineStyleSheet
 from bokeh.models.widgets import Div, Slider, TextInput
 
 from ..parameters import Vehicle
 from .engine import design_controls
+
+#: CSS of every slider: noUiSlider gives each slider's handle and bar ``will-change:
+#: transform`` (and the handle ``backface-visibility: hidden``), i.e. a compositor layer each:
+#: 29 of the page's 46 layers, and Chromium re-layerized them all in every frame (~4 ms a
+#: frame, ~3 frames a change). Without them a moved handle repaints its slider only.
+SLIDER_CSS = (
+    ".noUi-connect, .noUi-origin { will-change: auto; } "
+    ".noUi-handle { -webkit-backface-visibility: visible; backface-visibility: visible; }"
+)
+
+
+def slider_sheet() -> InlineStyleSheet:
+    """The style sheet of :data:`SLIDER_CSS` (one model: pass it to every slider of a page)."""
+    return InlineStyleSheet(css=SLIDER_CSS)
+
 
 #: Style of a refused value's message.
 ERROR_STYLE: dict[str, str | None] = {"color": "#b00020"}
@@ -62,7 +78,9 @@ def error_div(name: str, width: int = 370) -> Div:
 class Control:
     """A slider and a text box for one value; ``apply(raw)`` is the app's check-and-commit."""
 
-    def __init__(self, key, title, unit, file_value, start, end, step, apply, live=False):
+    def __init__(
+        self, key, title, unit, file_value, start, end, step, apply, live=False, sheet=None
+    ):
         self.key = key
         self.file_value = float(file_value)
         self.apply = apply
@@ -77,6 +95,7 @@ class Control:
             name=f"slider_{key}",
             width=255,
             show_value=False,
+            stylesheets=[slider_sheet() if sheet is None else sheet],
         )
         self.text = TextInput(value=fmt(file_value), name=f"text_{key}", width=100)
         # the message of a refused value goes under the control: added when there is one
@@ -125,7 +144,9 @@ class Control:
         self.apply(self.key, new.strip(), self)
 
 
-def make_controls(vehicle: Vehicle, apply: Callable) -> dict[str, Control]:
+def make_controls(
+    vehicle: Vehicle, apply: Callable, sheet: InlineStyleSheet | None = None
+) -> dict[str, Control]:
     """A control per slider of :func:`railride.explore.engine.design_controls` (suspension,
     each flexible mode of the analytic model or of a tabulated set, each equipment body's
     mounts); keys as in :func:`railride.parameters.with_overrides`.
@@ -136,13 +157,16 @@ def make_controls(vehicle: Vehicle, apply: Callable) -> dict[str, Control]:
         The file's design (the sliders' ranges follow its values).
     apply : callable
         ``apply(key, value, control)``, called on a change.
+    sheet : InlineStyleSheet, optional
+        The sliders' style sheet (:func:`slider_sheet`, one shared by all by default).
 
     Returns
     -------
     dict of str to Control
         In the order of ``design_controls``.
     """
+    sheet = slider_sheet() if sheet is None else sheet
     return {
-        key: Control(key, title, unit, value, start, end, step, apply)
+        key: Control(key, title, unit, value, start, end, step, apply, sheet=sheet)
         for key, title, unit, value, start, end, step in design_controls(vehicle)
     }

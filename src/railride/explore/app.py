@@ -60,7 +60,15 @@ from ..ride import DEFINITIONS, PAPER_DEFINITION
 from ..units import KMH_PER_M_S
 from . import _views as V
 from ._bundle import Bundle, combined
-from ._controls import Control, error_div, log_range, make_controls, nice_range, options
+from ._controls import (
+    Control,
+    error_div,
+    log_range,
+    make_controls,
+    nice_range,
+    options,
+    slider_sheet,
+)
 from .engine import (
     BODIES,
     SLIDER_PARAMETERS,
@@ -223,7 +231,8 @@ class ExplorerApp:
 
     # ------------------------------------------------------------------ controls
     def _build_controls(self) -> None:
-        self.controls = make_controls(self.ex.vehicle, self._apply)
+        self.slider_sheet = slider_sheet()  # one for every slider of the page
+        self.controls = make_controls(self.ex.vehicle, self._apply, self.slider_sheet)
         self.set_box = TextInput(
             title="any parameter, NAME=VALUE in SI units (as --set)",
             placeholder="e.g. mc=18000 or torsion1.zeta=0.02",
@@ -245,11 +254,27 @@ class ExplorerApp:
         )
         self.point_select.on_change("value", self._on_point_name)
         self.x_control = Control(
-            "x_m", "x from the rear end", "m", self.point.x_m, 0.0, v.L, 0.05, self._apply_point
+            "x_m",
+            "x from the rear end",
+            "m",
+            self.point.x_m,
+            0.0,
+            v.L,
+            0.05,
+            self._apply_point,
+            sheet=self.slider_sheet,
         )
         half = max(2.0, abs(self.point.y_m) * 1.5)
         self.y_control = Control(
-            "y_m", "y to the right", "m", self.point.y_m, -half, half, 0.01, self._apply_point
+            "y_m",
+            "y to the right",
+            "m",
+            self.point.y_m,
+            -half,
+            half,
+            0.01,
+            self._apply_point,
+            sheet=self.slider_sheet,
         )
         if self.point_name in self.ex.points:
             self.x_control.set_reference(self.point.x_m, f"point {self.point_name}")
@@ -295,6 +320,7 @@ class ExplorerApp:
             step=1.0,
             name="speed_range",
             width=350,
+            stylesheets=[self.slider_sheet],
         )
         self.range_slider.on_change("value", self._on_speed_range)
         speeds = self.ex.speeds_m_s * KMH_PER_M_S
@@ -309,6 +335,7 @@ class ExplorerApp:
             step,
             self._apply_speed,
             live=True,
+            sheet=self.slider_sheet,
         )
 
     def _buttons(self) -> None:
