@@ -164,6 +164,78 @@ def key_case(page, cdp, server, name, key, n, frames, watch="ride_current_flexib
     return _measure(cdp, server, press, range(n), frames)
 
 
+#: Counts the page's key presses and keeps the time of the last (a held key's repeats).
+_HELD_ARM_JS = """() => {
+  window.__keys = {n: 0, last: null};
+  if (!window.__keys_armed) {
+    document.addEventListener('keydown', () => {
+      window.__keys.n += 1; window.__keys.last = performance.now(); }, {capture: true});
+    window.__keys_armed = true;
+  }
+}"""
+
+#: Waits for the state to show the design key's final value, then two animation frames: the
+#: time from the last key press to that repaint.
+_HELD_WAIT_JS = (
+    "async ([name, key]) => { "
+    + JS_MODEL
+    + """
+  const target = model(name).value;
+  const st = model('state');
+  const shown = () => {
+    const s = JSON.parse(st.data.json[0]);
+    const v = s.overrides[key];
+    return v !== undefined && Math.abs(v - target) <= 1e-9 * Math.abs(target) ? s : null;
+  };
+  const s = await new Promise((resolve) => {
+    if (shown()) { resolve(shown()); return; }
+    const slot = () => { const s = shown(); if (s) { st.properties.data.change.disconnect(slot);
+                                                     resolve(s); } };
+    st.properties.data.change.connect(slot);
+  });
+  await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  return {total_ms: performance.now() - window.__keys.last, presses: window.__keys.n,
+          revision: s.revision};
+}"""
+)
+
+
+def held_case(page, name, key, key_name, presses, repeats=4, every_ms=33):
+    """A held key: ``presses`` key presses ``every_ms`` apart (a keyboard's auto-repeat, ~30
+    per second) on a slider's handle; the time from the last press to the repaint of the final
+    value, and how many designs the server evaluated (state revisions) for the presses."""
+    handle = page.evaluate_handle(
+        "(name) => { " + JS_MODEL + "return view(name).slider_el.querySelector('.noUi-handle'); }",
+        name,
+    ).as_element()
+    handle.focus()
+    out = []
+    for _ in range(repeats):
+        page.evaluate(_HELD_ARM_JS)
+        rev0 = page.evaluate(
+            "() => { " + JS_MODEL + "return JSON.parse(model('state').data.json[0]).revision; }"
+        )
+        for _ in range(presses):
+            page.keyboard.press(key_name)
+            page.wait_for_timeout(every_ms)
+        r = page.evaluate(_HELD_WAIT_JS, [name, key])
+        page.wait_for_timeout(300)  # anything still queued arrives before the next round
+        r["evaluated"] = (
+            page.evaluate(
+                "() => { " + JS_MODEL + "return JSON.parse(model('state').data.json[0]).revision; }"
+            )
+            - rev0
+        )
+        out.append(r)
+    total = [r["total_ms"] for r in out]
+    return {
+        "total": (statistics.median(total), min(total)),
+        "presses": statistics.median(r["presses"] for r in out),
+        "evaluated": statistics.median(r["evaluated"] for r in out),
+        "n": len(out),
+    }
+
+
 def browser_case(page, cdp, server, name, values, frames, watch="ride_current_flexible"):
     return _measure(
         cdp, server, lambda v: page.evaluate(_CHANGE_JS, [name, v, watch]), values, frames
@@ -261,7 +333,7 @@ def run_browser(screenshot: str | None, parts: bool = False):
     if exe is None:
         print("no Chromium found (apt-get install chromium); browser part skipped")
         return [], []
-    out, out_parts = [], []
+    out, out_parts, held = [], [], []
     with ExplorerServer(VEHICLE_CSV) as server, sync_playwright() as p:
         browser = launch_chromium(p, exe)
         page = browser.new_page(viewport={"width": 1180, "height": 1000})
@@ -294,6 +366,17 @@ def run_browser(screenshot: str | None, parts: bool = False):
             ),
         ):
             out.append((title, key_case(page, cdp, server, name, key, n, frames)))
+        for title, name, key, key_name, presses in (
+            ("ks held: ArrowRight", "slider_ks", "ks", "ArrowRight", 15),
+            (
+                "bending2.f_hz held: PageUp (new grids)",
+                "slider_bending2.f_hz",
+                "bending2.f_hz",
+                "PageUp",
+                8,
+            ),
+        ):
+            held.append((title, held_case(page, name, key, key_name, presses)))
         if parts:
             out_parts = page_parts(page, cdp)
         if screenshot:
@@ -302,7 +385,7 @@ def run_browser(screenshot: str | None, parts: bool = False):
             page.screenshot(path=screenshot)
         browser.close()
     print(f"page load to first design: {load_s:.2f} s wall")
-    return out, out_parts
+    return out, out_parts, held
 
 
 def server_only(blas_threads):
@@ -363,7 +446,7 @@ def main() -> int:
             t = s[what]
             print(f"| {label} | {threads} | {t[0]:.1f} ms | {t[1]:.1f} ms | {t[2]:.1f} ms |")
     print()
-    rows, parts = run_browser(args.screenshot, args.parts)
+    rows, parts, held = run_browser(args.screenshot, args.parts)
     print()
     print(
         "| change (10 after 2 warm-ups) | change to repaint, median (min) | page main thread busy, median "
@@ -378,6 +461,18 @@ def main() -> int:
             f"| {r['server'][0]:.0f} ms ({r['server'][1]:.0f}) | {r['server_cpu'][0]:.0f} ms "
             f"| {r['process_cpu_ms']:.0f} ms | {r['frames']:.0f} | {r['rebuilt']}/{r['n']} |"
         )
+    if held:
+        print()
+        print(
+            "| held key (presses 33 ms apart, 4 rounds) | last press to repaint of the final value, "
+            "median (min) | presses | designs evaluated |"
+        )
+        print("|---|---|---|---|")
+        for title, r in held:
+            print(
+                f"| {title} | {r['total'][0]:.0f} ms ({r['total'][1]:.0f}) | {r['presses']:.0f} "
+                f"| {r['evaluated']:.0f} |"
+            )
     if parts:
         print()
         print("| page-side update (no server), mean of 20 | main thread busy | renderer CPU |")
