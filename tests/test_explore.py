@@ -358,6 +358,7 @@ def test_the_page_changes_to_bokehs_repaint_are_in_place(page):
     assert js(page, "return window.__railride_patches;") == {
         "style_sheets": True,
         "css_variables": True,
+        "held_keys": True,
     }
     sheet = js(
         page,
@@ -422,6 +423,39 @@ return [roots.filter((r) => r.querySelector && r.querySelector('.noUi-target')).
     assert sliders >= 10  # ks, cs, kp, cp, the modes, x, y, the PSD's speed, the speed range
     assert len(found) >= 3 * sliders
     assert {tuple(x) for x in found} == {("auto", "visible")}
+
+
+def test_a_held_key_is_sent_as_its_latest_value(page, vehicle, points):
+    """A held key repeats faster than the server evaluates designs: while one release is being
+    evaluated the page keeps only each slider's latest. Ten key presses in one task of the page
+    (none can be answered in between) are two evaluations, the first press and the last value,
+    and the page then shows that design (ride_sweep's)."""
+    ks0 = js(page, "return model('slider_ks').value;")
+    step = js(page, "return model('slider_ks').step;")
+    rev = state(page)["revision"]
+    waited = js(
+        page,
+        """
+const handle = view('slider_ks').slider_el.querySelector('.noUi-handle');
+const w0 = window.__railride_gate.waited;
+for (let i = 0; i < 10; i++) {
+  handle.dispatchEvent(new KeyboardEvent('keydown', {key: 'ArrowRight', bubbles: true}));
+}
+return window.__railride_gate.waited - w0;
+""",
+    )
+    assert waited == 9  # the first press went to the server, the other nine waited
+    s = wait_state(page, f"s.revision >= {rev + 2} && s.overrides.ks !== undefined")
+    page.wait_for_timeout(300)  # nothing else follows
+    s = state(page)
+    assert s["revision"] == rev + 2 and s["error"] is None
+    assert s["overrides"]["ks"] == pytest.approx(ks0 + 10 * step, rel=1e-12)
+    assert js(page, "return model('slider_ks').value;") == pytest.approx(s["overrides"]["ks"])
+    assert s["ride_view"] == "index"
+    design = with_overrides(vehicle, s["overrides"])
+    point = FloorPoint(*s["point"])
+    ref = reference(design, point, s["coherence"], s["spectrum"], definition=s["definition"])
+    assert rel_err(column(page, "ride_current_flexible", "index"), ref) < RTOL
 
 
 def test_bad_value_is_refused_and_changes_nothing(page, vehicle):

@@ -12,8 +12,8 @@ import json
 import numpy as np
 
 BUNDLE_JS = """
-// Two changes to bokeh 3.9's repaint, neither changing a pixel (window.__railride_patches says
-// which took; a browser test checks them). (1) Every renderer's paint rewrites its element's
+// Two changes to bokeh 3.9's repaint, neither changing a pixel, and one to its sliders
+// (window.__railride_patches says which took; browser tests check them). (1) Every renderer's paint rewrites its element's
 // position style sheet, with the same text nearly always: each rewrite invalidates the page's
 // styles, and the next read of a computed style (bokeh reads the plot's font size for every
 // tick label) forces a style recalculation; a sheet is now rewritten only when its text
@@ -22,7 +22,8 @@ BUNDLE_JS = """
 // explorer nor Bokeh's own style sheets set one, so the lookup always gives '' and is skipped.
 // Together about 15-30 ms of the page's main thread per design change (benchmarks/README.md).
 if (window.__railride_patches === undefined) {
-  const patches = window.__railride_patches = {style_sheets: false, css_variables: false};
+  const patches = window.__railride_patches = {style_sheets: false, css_variables: false,
+                                                held_keys: false};
   // a module of bokeh's bundle by its id, e.g. ('core', 'dom'): bokeh's names, not files here
   const bokeh_module = (...parts) => Bokeh.require(parts.join('/'));
   try {
@@ -38,6 +39,47 @@ if (window.__railride_patches === undefined) {
     if (typeof visual._get_css_value === 'function') {
       visual._get_css_value = (name) => '';
       patches.css_variables = true;
+    }
+  } catch (e) { /* as above */ }
+  // (3) Not a repaint change: a held key. The keyboard repeats a key about 30 times a second,
+  // each a slider release sent to the server, which takes 30-60 ms a design: the releases
+  // queued up and the page showed the final value long after the key was let go. A design
+  // slider's release now goes to the server once the server has answered the one before (a
+  // new state arrived); meanwhile the latest release of each slider waits, and the handle moves
+  // as before. A release the server does not answer (a value it already shows) frees the way
+  // after a second.
+  try {
+    const proto = bokeh_module('models', 'widgets', 'sliders', 'abstract_slider')
+        .AbstractSliderView.prototype;
+    const change = proto._change;
+    if (typeof change === 'function') {
+      const gate = window.__railride_gate = {busy: 0, sent: 0, waited: 0, pending: new Map()};
+      const released = (model) => { try { return model.value_throttled; } catch (e) { return null; } };
+      const send = (view, values) => {
+        const before = released(view.model);
+        change.call(view, values);
+        if (released(view.model) !== before) {  // a message to the server
+          const token = gate.busy = ++gate.sent;
+          setTimeout(() => { if (gate.busy === token) { gate.answered(); } }, 1000);
+        }
+      };
+      gate.answered = () => {
+        gate.busy = 0;
+        const next = gate.pending.entries().next();
+        if (!next.done) { gate.pending.delete(next.value[0]); send(...next.value); }
+      };
+      // the design sliders only (the PSD view's speed follows every move, on the server too)
+      const gated = (name) => (name || '').startsWith('slider_') && name != 'slider_v_kmh';
+      proto._change = function (values) {
+        if (!gated(this.model.name)) { change.call(this, values); }
+        else if (gate.busy) {
+          this.model.value = this._calc_from(values);
+          gate.pending.delete(this);  // the latest last
+          gate.pending.set(this, values);
+          gate.waited += 1;
+        } else { send(this, values); }
+      };
+      patches.held_keys = true;
     }
   } catch (e) { /* as above */ }
 }
@@ -87,6 +129,7 @@ const show = (p) => {
   if (p.span !== undefined) { set(span, {location: p.span}); }
   if (p.state !== undefined) {
     set(state, {data: {json: [p.state]}});
+    if (window.__railride_gate !== undefined) { window.__railride_gate.answered(); }
     // the committed state in the page's address: a link that reopens the same design. Written
     // once the changes pause (history.replaceState costs the page about 8 ms, a same-document
     // navigation, before its repaint)
