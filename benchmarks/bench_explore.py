@@ -17,6 +17,8 @@ Cases (point A, 341 speeds, the paper's index, the vehicle file's spectrum fra6)
 4. Key presses on a slider's focused handle, as a user makes them (ks: ArrowRight, one step;
    bending2.f_hz: PageUp, five steps, a new grid each time): the clock starts at the page's
    ``keydown``, i.e. **key-press-to-repaint**.
+5. A held key: 30 (ks) or 12 (bending2.f_hz) key repeats 33 ms apart, as a keyboard repeats a
+   held key; from the last repeat to the repaint of the slider's final value.
 
 Each case: 10 changes after 2 warm-ups, median and min; the page's main-thread busy time
 (Chrome's ``TaskDuration``: wall time of its tasks, inflated on a loaded machine), the CPU time
@@ -164,73 +166,58 @@ def key_case(page, cdp, server, name, key, n, frames, watch="ride_current_flexib
     return _measure(cdp, server, press, range(n), frames)
 
 
-#: Counts the page's key presses and keeps the time of the last (a held key's repeats).
-_HELD_ARM_JS = """() => {
-  window.__keys = {n: 0, last: null};
-  if (!window.__keys_armed) {
-    document.addEventListener('keydown', () => {
-      window.__keys.n += 1; window.__keys.last = performance.now(); }, {capture: true});
-    window.__keys_armed = true;
-  }
-}"""
-
-#: Waits for the state to show the design key's final value, then two animation frames: the
-#: time from the last key press to that repaint.
-_HELD_WAIT_JS = (
-    "async ([name, key]) => { "
+#: A held key: ``n`` keydown events ``every`` ms apart on a slider's handle (a keyboard's
+#: auto-repeat, ~30 a second), dispatched by a timer of the page; then waits for the state to
+#: show the slider's final value and two animation frames. Returns the time from the last
+#: press to that repaint, and the designs the server evaluated (state revisions) meanwhile.
+_HELD_JS = (
+    "async ([name, key, key_name, n, every]) => { "
     + JS_MODEL
     + """
-  const target = model(name).value;
+  const handle = view(name).slider_el.querySelector('.noUi-handle');
   const st = model('state');
+  const revision = () => JSON.parse(st.data.json[0]).revision;
+  const rev0 = revision();
+  let last = null;
+  await new Promise((resolve) => {
+    let i = 0;
+    const t = setInterval(() => {
+      handle.dispatchEvent(new KeyboardEvent('keydown', {key: key_name, bubbles: true}));
+      last = performance.now();
+      if (++i >= n) { clearInterval(t); resolve(); }
+    }, every);
+  });
+  const target = model(name).value;
   const shown = () => {
-    const s = JSON.parse(st.data.json[0]);
-    const v = s.overrides[key];
-    return v !== undefined && Math.abs(v - target) <= 1e-9 * Math.abs(target) ? s : null;
+    const v = JSON.parse(st.data.json[0]).overrides[key];
+    return v !== undefined && Math.abs(v - target) <= 1e-9 * Math.abs(target);
   };
-  const s = await new Promise((resolve) => {
-    if (shown()) { resolve(shown()); return; }
-    const slot = () => { const s = shown(); if (s) { st.properties.data.change.disconnect(slot);
-                                                     resolve(s); } };
+  await new Promise((resolve) => {
+    if (shown()) { resolve(); return; }
+    const slot = () => { if (shown()) { st.properties.data.change.disconnect(slot); resolve(); } };
     st.properties.data.change.connect(slot);
   });
   await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-  return {total_ms: performance.now() - window.__keys.last, presses: window.__keys.n,
-          revision: s.revision};
+  const total_ms = performance.now() - last;
+  await new Promise((r) => setTimeout(r, 400));  // nothing still on its way to the next round
+  return {total_ms, evaluated: revision() - rev0};
 }"""
 )
 
 
-def held_case(page, name, key, key_name, presses, repeats=4, every_ms=33):
-    """A held key: ``presses`` key presses ``every_ms`` apart (a keyboard's auto-repeat, ~30
-    per second) on a slider's handle; the time from the last press to the repaint of the final
-    value, and how many designs the server evaluated (state revisions) for the presses."""
-    handle = page.evaluate_handle(
-        "(name) => { " + JS_MODEL + "return view(name).slider_el.querySelector('.noUi-handle'); }",
-        name,
-    ).as_element()
-    handle.focus()
-    out = []
-    for _ in range(repeats):
-        page.evaluate(_HELD_ARM_JS)
-        rev0 = page.evaluate(
-            "() => { " + JS_MODEL + "return JSON.parse(model('state').data.json[0]).revision; }"
-        )
-        for _ in range(presses):
-            page.keyboard.press(key_name)
-            page.wait_for_timeout(every_ms)
-        r = page.evaluate(_HELD_WAIT_JS, [name, key])
-        page.wait_for_timeout(300)  # anything still queued arrives before the next round
-        r["evaluated"] = (
-            page.evaluate(
-                "() => { " + JS_MODEL + "return JSON.parse(model('state').data.json[0]).revision; }"
-            )
-            - rev0
-        )
-        out.append(r)
+def held_case(page, name, key, key_name, presses, rounds=4, every_ms=33):
+    """A held key (``presses`` repeats ``every_ms`` apart), ``rounds`` times, alternately up
+    and down: last press to the repaint of the final value, median and min, and the designs
+    the server evaluated per round."""
+    back = key_name.replace("Right", "Left").replace("Up", "Down")
+    out = [
+        page.evaluate(_HELD_JS, [name, key, back if i % 2 else key_name, presses, every_ms])
+        for i in range(rounds)
+    ]
     total = [r["total_ms"] for r in out]
     return {
         "total": (statistics.median(total), min(total)),
-        "presses": statistics.median(r["presses"] for r in out),
+        "presses": presses,
         "evaluated": statistics.median(r["evaluated"] for r in out),
         "n": len(out),
     }
@@ -367,13 +354,13 @@ def run_browser(screenshot: str | None, parts: bool = False):
         ):
             out.append((title, key_case(page, cdp, server, name, key, n, frames)))
         for title, name, key, key_name, presses in (
-            ("ks held: ArrowRight", "slider_ks", "ks", "ArrowRight", 15),
+            ("ks held: ArrowRight", "slider_ks", "ks", "ArrowRight", 30),
             (
                 "bending2.f_hz held: PageUp (new grids)",
                 "slider_bending2.f_hz",
                 "bending2.f_hz",
                 "PageUp",
-                8,
+                12,
             ),
         ):
             held.append((title, held_case(page, name, key, key_name, presses)))
@@ -464,7 +451,7 @@ def main() -> int:
     if held:
         print()
         print(
-            "| held key (presses 33 ms apart, 4 rounds) | last press to repaint of the final value, "
+            "| held key (repeats 33 ms apart, 4 rounds) | last press to repaint of the final value, "
             "median (min) | presses | designs evaluated |"
         )
         print("|---|---|---|---|")
