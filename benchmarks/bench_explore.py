@@ -4,8 +4,12 @@ The explorer (``railride explore``) runs in a child process; Playwright drives t
 Chromium. For each measurement the page's JavaScript sets a slider exactly as the slider does on
 release (``setv({value, value_throttled})``) and waits for the new ride-index data plus two
 animation frames (the frame that paints it has then been produced): that interval is the
-**change-to-repaint** latency. The server reports, for the same change, the wall and CPU time
-of its callback (compute and model updates, before Bokeh serialises the patch).
+**change-to-repaint** latency. The served page gets a design change in two bundles, the ride
+curves first and the other views (floor map, tables, PSD view) with the state from the
+server's next tick: **every view repainted** is the same interval to the new state plus two
+frames (equal to the first when one bundle carries all). The server reports, for the same
+change, the wall and CPU time of its callback to the ride curves (compute and model updates,
+before Bokeh serialises the patch) and the wall time of the second bundle's views.
 
 Cases (point A, 341 speeds, the paper's index, the vehicle file's spectrum fra6):
 
@@ -54,29 +58,43 @@ from railride.explore.testing import (
 REPEATS = 10
 WARMUP = 2
 
+#: Waits for a change's repaints: ``t0()`` gives its start; resolves with ``total_ms`` (the
+#: ride plot's new data, then two animation frames: the frame that paints it has then been
+#: produced), ``all_ms`` (the same after the new state, which comes with the last of the views:
+#: every view repainted), ``data_ms`` and the new state.
+_WATCH_JS = """
+const watch = (src, state, t0) => new Promise((resolve) => {
+  const rev0 = JSON.parse(state.data.json[0]).revision;
+  const out = {};
+  const frames = (key) => requestAnimationFrame(() => requestAnimationFrame(() => {
+    out[key] = performance.now() - t0();
+    if (out.total_ms !== undefined && out.all_ms !== undefined) { resolve(out); }
+  }));
+  const data = src.properties.data.change;
+  const on_data = () => { data.disconnect(on_data); out.data_ms = performance.now() - t0();
+                          frames('total_ms'); };
+  data.connect(on_data);
+  const st = state.properties.data.change;
+  const on_state = () => {
+    const s = JSON.parse(state.data.json[0]);
+    if (s.revision <= rev0) { return; }
+    st.disconnect(on_state); out.state = s; frames('all_ms');
+  };
+  st.connect(on_state);
+});
+"""
+
 _CHANGE_JS = (
-    "async ([name, value, watch]) => { "
+    "async ([name, value, watch_name]) => { "
     + JS_MODEL
+    + _WATCH_JS
     + """
-  const src = model(watch);
-  const state = model('state');
   const w = model(name);
-  return await new Promise((resolve) => {
-    const t0 = performance.now();
-    let t_data = null;
-    const done = () => {
-      t_data = performance.now();
-      requestAnimationFrame(() => requestAnimationFrame(() => {
-        resolve({total_ms: performance.now() - t0, data_ms: t_data - t0,
-                 state: JSON.parse(state.data.json[0])});
-      }));
-    };
-    const conn = src.properties.data.change;
-    const slot = () => { conn.disconnect(slot); done(); };
-    conn.connect(slot);
-    if ('value_throttled' in w.properties) { w.setv({value, value_throttled: value}); }
-    else { w.value = value; }
-  });
+  const t0 = performance.now();
+  const done = watch(model(watch_name), model('state'), () => t0);
+  if ('value_throttled' in w.properties) { w.setv({value, value_throttled: value}); }
+  else { w.value = value; }
+  return await done;
 }"""
 )
 
@@ -123,29 +141,17 @@ def _task_s(cdp) -> float:
     return next(m["value"] for m in metrics if m["name"] == "TaskDuration")
 
 
-#: Arms a key-press measurement: the next key press on the page starts the clock, the new
-#: ride-index data plus two animation frames stop it (as for ``_CHANGE_JS``).
+#: Arms a key-press measurement: the next key press on the page starts the clock (then as
+#: ``_CHANGE_JS``).
 _KEY_ARM_JS = (
-    "([watch]) => { "
+    "([watch_name]) => { "
     + JS_MODEL
+    + _WATCH_JS
     + """
-  const src = model(watch);
-  const state = model('state');
-  window.__latency = new Promise((resolve) => {
-    let t0 = null;
-    document.addEventListener('keydown', () => { t0 = performance.now(); },
-                              {capture: true, once: true});
-    const conn = src.properties.data.change;
-    const slot = () => {
-      conn.disconnect(slot);
-      const t_data = performance.now();
-      requestAnimationFrame(() => requestAnimationFrame(() => {
-        resolve({total_ms: performance.now() - t0, data_ms: t_data - t0,
-                 state: JSON.parse(state.data.json[0])});
-      }));
-    };
-    conn.connect(slot);
-  });
+  let t0 = null;
+  document.addEventListener('keydown', () => { t0 = performance.now(); },
+                            {capture: true, once: true});
+  window.__latency = watch(model(watch_name), model('state'), () => t0);
 }"""
 )
 
@@ -245,14 +251,18 @@ def _measure(cdp, server, change, values, frames):
             rows.append(r)
     cpu = (_cpu_s(server.proc.pid) - cpu0) / len(values)
     total = [r["total_ms"] for r in rows]
+    every = [r["all_ms"] for r in rows]
     srv = [r["state"]["server_ms"] for r in rows]
+    views = [r["state"].get("views_ms", 0.0) for r in rows]
     srv_cpu = [r["state"]["cpu_ms"] for r in rows]
     rebuilt = sum(r["state"]["rebuilt"] for r in rows)
     return {
         "browser_task": statistics.median(r["browser_task_ms"] for r in rows),
         "browser_cpu": statistics.median(r["browser_cpu_ms"] for r in rows),
         "total": (statistics.median(total), min(total)),
+        "all": (statistics.median(every), min(every)),
         "server": (statistics.median(srv), min(srv)),
+        "views": statistics.median(views),
         "server_cpu": (statistics.median(srv_cpu), min(srv_cpu)),
         "process_cpu_ms": 1e3 * cpu,
         "frames": statistics.median(r["frames"] for r in rows),
@@ -436,16 +446,21 @@ def main() -> int:
     rows, parts, held = run_browser(args.screenshot, args.parts)
     print()
     print(
-        "| change (10 after 2 warm-ups) | change to repaint, median (min) | page main thread busy, median "
-        "| Chromium CPU, median | server callback wall, median (min) | callback CPU, median "
-        "| server process CPU per change | WebSocket frames to the page | grids built |"
+        "| change (10 after 2 warm-ups) | change to repaint, median (min) "
+        "| every view repainted, median (min) | page main thread busy, median "
+        "| Chromium CPU, median | server callback wall (to the ride curves), median (min) "
+        "| callback CPU, median "
+        "| server: the other views' second bundle | server process CPU per change "
+        "| WebSocket frames to the page | grids built |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for title, r in rows:
         print(
-            f"| {title} | {r['total'][0]:.0f} ms ({r['total'][1]:.0f}) | {r['browser_task']:.0f} ms "
+            f"| {title} | {r['total'][0]:.0f} ms ({r['total'][1]:.0f}) "
+            f"| {r['all'][0]:.0f} ms ({r['all'][1]:.0f}) | {r['browser_task']:.0f} ms "
             f"| {r['browser_cpu']:.0f} ms "
             f"| {r['server'][0]:.0f} ms ({r['server'][1]:.0f}) | {r['server_cpu'][0]:.0f} ms "
+            f"| {r['views']:.0f} ms "
             f"| {r['process_cpu_ms']:.0f} ms | {r['frames']:.0f} | {r['rebuilt']}/{r['n']} |"
         )
     if held:

@@ -193,6 +193,43 @@ def test_a_design_change_reaches_the_page_in_one_bundle(explorer):
     np.testing.assert_array_equal(app.bundle.data["values"][0][c["o"] : c["o"] + c["n"]], index)
 
 
+def test_a_served_design_change_sends_the_ride_curves_first(explorer):
+    """A served page (``views_later``) gets a design change in two bundles: the ride curves at
+    once, the other views and the state from the document's next tick (the page repaints the
+    ride plot meanwhile); the two together carry what the single bundle carries."""
+    from bokeh.document import Document
+
+    from railride.explore.app import ExplorerApp
+
+    bundles = {}
+    for later in (False, True):
+        doc = Document()
+        app = ExplorerApp(doc, explorer, views_later=later)
+        sent: list = []
+
+        def record(attr, old, new, sent=sent):
+            sent.append(json.loads(new["meta"][0]))
+
+        app.bundle.on_change("data", record)
+        app.controls["ks"].slider.value = 1.31e6
+        app.controls["ks"]._on_slider("value_throttled", None, 1.31e6)
+        ticks = list(doc.session_callbacks)
+        assert later or (len(sent) == 1 and not ticks)
+        if later:
+            assert len(sent) == 1 and len(ticks) == 1
+            assert "state" not in sent[0]["props"] and "floor_map" not in sent[0]["sources"]
+            assert "ride_current_flexible" in sent[0]["sources"]
+            ticks[0].callback()
+        assert "state" in sent[-1]["props"] and "floor_map" in sent[-1]["sources"]
+        bundles[later] = (
+            {(s, c) for m in sent for s, cols in m["sources"].items() for c in cols},
+            {k for m in sent for k in m["props"]},
+            app.result.index("flexible", app.coherence),
+        )
+    assert bundles[True][:2] == bundles[False][:2]
+    np.testing.assert_array_equal(bundles[True][2], bundles[False][2])
+
+
 def test_websocket_frames_leave_without_nagles_delay(monkeypatch):
     """Tornado leaves Nagle's algorithm on for WebSockets: a Bokeh message's later frames then
     wait for the browser's delayed acknowledgement (40 ms). The server turns it off on every

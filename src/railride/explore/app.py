@@ -123,12 +123,24 @@ class ExplorerApp:
     query : dict, optional
         A shared address's state (:func:`railride.explore.engine.state_from_query`): taken
         where valid, the rest refused with a message.
+    views_later : bool
+        A design change sends the ride curves first and the other views (mode table, PSD
+        view, comfort and compare tables, floor map) and the state in a second bundle, from
+        the document's next tick (the server's sessions): the page repaints the ride plot
+        while the server computes the rest. False: one bundle.
     """
 
     def __init__(
-        self, doc: Document, explorer: Explorer, spectrum: str = "fra6", query: dict | None = None
+        self,
+        doc: Document,
+        explorer: Explorer,
+        spectrum: str = "fra6",
+        query: dict | None = None,
+        views_later: bool = False,
     ) -> None:
         self.doc = doc
+        self.views_later = views_later
+        self._views_due = False  # the second bundle of a design change is scheduled
         self.ex = explorer
         vehicle = explorer.vehicle
         self.overrides: dict[str, float] = {}
@@ -472,14 +484,32 @@ class ExplorerApp:
         if point_name is not None:
             self.point_name = point_name
         self._clear_error()
-        self._push_all()
+        if self.views_later:
+            self._push_ride()
+        else:
+            self._push_all()
         self._last = {
             "server_ms": 1e3 * (time.perf_counter() - t0),
             "cpu_ms": 1e3 * (time.process_time() - c0),
             "rebuilt": result.rebuilt,
         }
-        self._push_state()
+        if not self.views_later:
+            self._push_state()
+        elif not self._views_due:  # one for a burst of changes: it shows the latest
+            self._views_due = True
+            self.doc.add_next_tick_callback(self._push_views)
         return True
+
+    @combined
+    def _push_views(self) -> None:
+        """The second bundle of a design change (``views_later``): the views but the ride
+        plot, and the state (which the page's held slider releases wait for)."""
+        t0 = time.perf_counter()
+        self._views_due = False
+        self._push_modes()
+        self._push_speed()
+        self._last["views_ms"] = 1e3 * (time.perf_counter() - t0)
+        self._push_state()
 
     def _refuse(self, message: str, control: Control | None = None) -> None:
         """Show a refused value's message next to its input (the state keeps it in full)."""

@@ -88,7 +88,7 @@ def make_application(explorer: Explorer, spectrum: str = "fra6") -> Application:
     def start(doc) -> None:
         request = getattr(doc.session_context, "request", None)
         arguments = getattr(request, "arguments", None) or {}
-        ExplorerApp(doc, explorer, spectrum, state_from_query(arguments))
+        ExplorerApp(doc, explorer, spectrum, state_from_query(arguments), views_later=True)
 
     return Application(FunctionHandler(start))
 
