@@ -23,7 +23,8 @@ through), ``bundle`` (the source each change's plot and table data arrive throug
 
 The page's copies of the plotted sources, the tables, the state, the plot titles and ranges
 are written by the page itself from ``bundle`` (one message per change, see
-:class:`Bundle`); the server's copies of those models keep their initial values, and what
+:class:`Bundle`; on a served page a design change is two: the ride curves, then the other
+views and the state, ``views_later``); the server's copies of those models keep their initial values, and what
 is shown is held by :class:`ExplorerApp`. Read them in the page, not on the server.
 
 The page keeps its committed state in its address (``?ks=1300000&point=F&coherence=...``):
