@@ -228,6 +228,16 @@ def test_a_served_design_change_sends_the_ride_curves_first(explorer):
         )
     assert bundles[True][:2] == bundles[False][:2]
     np.testing.assert_array_equal(bundles[True][2], bundles[False][2])
+    # a value refused before the second bundle left: the state it brings keeps the message
+    app.controls["ks"]._on_slider("value_throttled", None, 1.32e6)
+    app.controls["ks"]._on_text("value", None, "-5")
+    refused = json.loads(app._sent_props["state"])["error"]
+    assert refused and "ks" in refused
+    for cb in list(doc.session_callbacks):
+        doc.remove_next_tick_callback(cb)
+        cb.callback()
+    assert json.loads(app._sent_props["state"])["error"] == refused
+    assert app.overrides["ks"] == 1.32e6
 
 
 def test_websocket_frames_leave_without_nagles_delay(monkeypatch):

@@ -142,6 +142,7 @@ class ExplorerApp:
         self.doc = doc
         self.views_later = views_later
         self._views_due = False  # the second bundle of a design change is scheduled
+        self._state_error: str | None = None  # the error of the last state pushed
         self.ex = explorer
         vehicle = explorer.vehicle
         self.overrides: dict[str, float] = {}
@@ -496,7 +497,9 @@ class ExplorerApp:
         }
         if not self.views_later:
             self._push_state()
-        elif not self._views_due:  # one for a burst of changes: it shows the latest
+            return True
+        self._state_error = None  # committed: the state the second bundle brings has none
+        if not self._views_due:  # one for a burst of changes: it shows the latest
             self._views_due = True
             self.doc.add_next_tick_callback(self._push_views)
         return True
@@ -510,7 +513,7 @@ class ExplorerApp:
         self._push_modes()
         self._push_speed()
         self._last["views_ms"] = 1e3 * (time.perf_counter() - t0)
-        self._push_state()
+        self._push_state(error=self._state_error)  # a value refused meanwhile keeps its message
 
     def _refuse(self, message: str, control: Control | None = None) -> None:
         """Show a refused value's message next to its input (the state keeps it in full)."""
@@ -938,6 +941,7 @@ class ExplorerApp:
         )
 
     def _push_state(self, error: str | None = None) -> None:
+        self._state_error = error  # the last action's (a second bundle still due repeats it)
         self.revision += 1
         text = json.dumps(
             {
