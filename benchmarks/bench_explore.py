@@ -4,8 +4,12 @@ The explorer (``railride explore``) runs in a child process; Playwright drives t
 Chromium. For each measurement the page's JavaScript sets a slider exactly as the slider does on
 release (``setv({value, value_throttled})``) and waits for the new ride-index data plus two
 animation frames (the frame that paints it has then been produced): that interval is the
-**change-to-repaint** latency. The server reports, for the same change, the wall and CPU time
-of its callback (compute and model updates, before Bokeh serialises the patch).
+**change-to-repaint** latency. The served page gets a design change in two bundles, the ride
+curves first and the other views (floor map, tables, PSD view) with the state from the
+server's next tick: **every view repainted** is the same interval to the new state plus two
+frames (equal to the first when one bundle carries all). The server reports, for the same
+change, the wall and CPU time of its callback to the ride curves (compute and model updates,
+before Bokeh serialises the patch) and the wall time of the second bundle's views.
 
 Cases (point A, 341 speeds, the paper's index, the vehicle file's spectrum fra6):
 
@@ -17,6 +21,8 @@ Cases (point A, 341 speeds, the paper's index, the vehicle file's spectrum fra6)
 4. Key presses on a slider's focused handle, as a user makes them (ks: ArrowRight, one step;
    bending2.f_hz: PageUp, five steps, a new grid each time): the clock starts at the page's
    ``keydown``, i.e. **key-press-to-repaint**.
+5. A held key: 30 (ks) or 12 (bending2.f_hz) key repeats 33 ms apart, as a keyboard repeats a
+   held key; from the last repeat to the repaint of the slider's final value.
 
 Each case: 10 changes after 2 warm-ups, median and min; the page's main-thread busy time
 (Chrome's ``TaskDuration``: wall time of its tasks, inflated on a loaded machine), the CPU time
@@ -52,29 +58,43 @@ from railride.explore.testing import (
 REPEATS = 10
 WARMUP = 2
 
+#: Waits for a change's repaints: ``t0()`` gives its start; resolves with ``total_ms`` (the
+#: ride plot's new data, then two animation frames: the frame that paints it has then been
+#: produced), ``all_ms`` (the same after the new state, which comes with the last of the views:
+#: every view repainted), ``data_ms`` and the new state.
+_WATCH_JS = """
+const watch = (src, state, t0) => new Promise((resolve) => {
+  const rev0 = JSON.parse(state.data.json[0]).revision;
+  const out = {};
+  const frames = (key) => requestAnimationFrame(() => requestAnimationFrame(() => {
+    out[key] = performance.now() - t0();
+    if (out.total_ms !== undefined && out.all_ms !== undefined) { resolve(out); }
+  }));
+  const data = src.properties.data.change;
+  const on_data = () => { data.disconnect(on_data); out.data_ms = performance.now() - t0();
+                          frames('total_ms'); };
+  data.connect(on_data);
+  const st = state.properties.data.change;
+  const on_state = () => {
+    const s = JSON.parse(state.data.json[0]);
+    if (s.revision <= rev0) { return; }
+    st.disconnect(on_state); out.state = s; frames('all_ms');
+  };
+  st.connect(on_state);
+});
+"""
+
 _CHANGE_JS = (
-    "async ([name, value, watch]) => { "
+    "async ([name, value, watch_name]) => { "
     + JS_MODEL
+    + _WATCH_JS
     + """
-  const src = model(watch);
-  const state = model('state');
   const w = model(name);
-  return await new Promise((resolve) => {
-    const t0 = performance.now();
-    let t_data = null;
-    const done = () => {
-      t_data = performance.now();
-      requestAnimationFrame(() => requestAnimationFrame(() => {
-        resolve({total_ms: performance.now() - t0, data_ms: t_data - t0,
-                 state: JSON.parse(state.data.json[0])});
-      }));
-    };
-    const conn = src.properties.data.change;
-    const slot = () => { conn.disconnect(slot); done(); };
-    conn.connect(slot);
-    if ('value_throttled' in w.properties) { w.setv({value, value_throttled: value}); }
-    else { w.value = value; }
-  });
+  const t0 = performance.now();
+  const done = watch(model(watch_name), model('state'), () => t0);
+  if ('value_throttled' in w.properties) { w.setv({value, value_throttled: value}); }
+  else { w.value = value; }
+  return await done;
 }"""
 )
 
@@ -121,29 +141,17 @@ def _task_s(cdp) -> float:
     return next(m["value"] for m in metrics if m["name"] == "TaskDuration")
 
 
-#: Arms a key-press measurement: the next key press on the page starts the clock, the new
-#: ride-index data plus two animation frames stop it (as for ``_CHANGE_JS``).
+#: Arms a key-press measurement: the next key press on the page starts the clock (then as
+#: ``_CHANGE_JS``).
 _KEY_ARM_JS = (
-    "([watch]) => { "
+    "([watch_name]) => { "
     + JS_MODEL
+    + _WATCH_JS
     + """
-  const src = model(watch);
-  const state = model('state');
-  window.__latency = new Promise((resolve) => {
-    let t0 = null;
-    document.addEventListener('keydown', () => { t0 = performance.now(); },
-                              {capture: true, once: true});
-    const conn = src.properties.data.change;
-    const slot = () => {
-      conn.disconnect(slot);
-      const t_data = performance.now();
-      requestAnimationFrame(() => requestAnimationFrame(() => {
-        resolve({total_ms: performance.now() - t0, data_ms: t_data - t0,
-                 state: JSON.parse(state.data.json[0])});
-      }));
-    };
-    conn.connect(slot);
-  });
+  let t0 = null;
+  document.addEventListener('keydown', () => { t0 = performance.now(); },
+                            {capture: true, once: true});
+  window.__latency = watch(model(watch_name), model('state'), () => t0);
 }"""
 )
 
@@ -162,6 +170,63 @@ def key_case(page, cdp, server, name, key, n, frames, watch="ride_current_flexib
         return page.evaluate("() => window.__latency")
 
     return _measure(cdp, server, press, range(n), frames)
+
+
+#: A held key: ``n`` keydown events ``every`` ms apart on a slider's handle (a keyboard's
+#: auto-repeat, ~30 a second), dispatched by a timer of the page; then waits for the state to
+#: show the slider's final value and two animation frames. Returns the time from the last
+#: press to that repaint, and the designs the server evaluated (state revisions) meanwhile.
+_HELD_JS = (
+    "async ([name, key, key_name, n, every]) => { "
+    + JS_MODEL
+    + """
+  const handle = view(name).slider_el.querySelector('.noUi-handle');
+  const st = model('state');
+  const revision = () => JSON.parse(st.data.json[0]).revision;
+  const rev0 = revision();
+  let last = null;
+  await new Promise((resolve) => {
+    let i = 0;
+    const t = setInterval(() => {
+      handle.dispatchEvent(new KeyboardEvent('keydown', {key: key_name, bubbles: true}));
+      last = performance.now();
+      if (++i >= n) { clearInterval(t); resolve(); }
+    }, every);
+  });
+  const target = model(name).value;
+  const shown = () => {
+    const v = JSON.parse(st.data.json[0]).overrides[key];
+    return v !== undefined && Math.abs(v - target) <= 1e-9 * Math.abs(target);
+  };
+  await new Promise((resolve) => {
+    if (shown()) { resolve(); return; }
+    const slot = () => { if (shown()) { st.properties.data.change.disconnect(slot); resolve(); } };
+    st.properties.data.change.connect(slot);
+  });
+  await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  const total_ms = performance.now() - last;
+  await new Promise((r) => setTimeout(r, 400));  // nothing still on its way to the next round
+  return {total_ms, evaluated: revision() - rev0};
+}"""
+)
+
+
+def held_case(page, name, key, key_name, presses, rounds=4, every_ms=33):
+    """A held key (``presses`` repeats ``every_ms`` apart), ``rounds`` times, alternately up
+    and down: last press to the repaint of the final value, median and min, and the designs
+    the server evaluated per round."""
+    back = key_name.replace("Right", "Left").replace("Up", "Down")
+    out = [
+        page.evaluate(_HELD_JS, [name, key, back if i % 2 else key_name, presses, every_ms])
+        for i in range(rounds)
+    ]
+    total = [r["total_ms"] for r in out]
+    return {
+        "total": (statistics.median(total), min(total)),
+        "presses": presses,
+        "evaluated": statistics.median(r["evaluated"] for r in out),
+        "n": len(out),
+    }
 
 
 def browser_case(page, cdp, server, name, values, frames, watch="ride_current_flexible"):
@@ -186,14 +251,18 @@ def _measure(cdp, server, change, values, frames):
             rows.append(r)
     cpu = (_cpu_s(server.proc.pid) - cpu0) / len(values)
     total = [r["total_ms"] for r in rows]
+    every = [r["all_ms"] for r in rows]
     srv = [r["state"]["server_ms"] for r in rows]
+    views = [r["state"].get("views_ms", 0.0) for r in rows]
     srv_cpu = [r["state"]["cpu_ms"] for r in rows]
     rebuilt = sum(r["state"]["rebuilt"] for r in rows)
     return {
         "browser_task": statistics.median(r["browser_task_ms"] for r in rows),
         "browser_cpu": statistics.median(r["browser_cpu_ms"] for r in rows),
         "total": (statistics.median(total), min(total)),
+        "all": (statistics.median(every), min(every)),
         "server": (statistics.median(srv), min(srv)),
+        "views": statistics.median(views),
         "server_cpu": (statistics.median(srv_cpu), min(srv_cpu)),
         "process_cpu_ms": 1e3 * cpu,
         "frames": statistics.median(r["frames"] for r in rows),
@@ -261,7 +330,7 @@ def run_browser(screenshot: str | None, parts: bool = False):
     if exe is None:
         print("no Chromium found (apt-get install chromium); browser part skipped")
         return [], []
-    out, out_parts = [], []
+    out, out_parts, held = [], [], []
     with ExplorerServer(VEHICLE_CSV) as server, sync_playwright() as p:
         browser = launch_chromium(p, exe)
         page = browser.new_page(viewport={"width": 1180, "height": 1000})
@@ -294,6 +363,17 @@ def run_browser(screenshot: str | None, parts: bool = False):
             ),
         ):
             out.append((title, key_case(page, cdp, server, name, key, n, frames)))
+        for title, name, key, key_name, presses in (
+            ("ks held: ArrowRight", "slider_ks", "ks", "ArrowRight", 30),
+            (
+                "bending2.f_hz held: PageUp (new grids)",
+                "slider_bending2.f_hz",
+                "bending2.f_hz",
+                "PageUp",
+                12,
+            ),
+        ):
+            held.append((title, held_case(page, name, key, key_name, presses)))
         if parts:
             out_parts = page_parts(page, cdp)
         if screenshot:
@@ -302,7 +382,7 @@ def run_browser(screenshot: str | None, parts: bool = False):
             page.screenshot(path=screenshot)
         browser.close()
     print(f"page load to first design: {load_s:.2f} s wall")
-    return out, out_parts
+    return out, out_parts, held
 
 
 def server_only(blas_threads):
@@ -363,21 +443,38 @@ def main() -> int:
             t = s[what]
             print(f"| {label} | {threads} | {t[0]:.1f} ms | {t[1]:.1f} ms | {t[2]:.1f} ms |")
     print()
-    rows, parts = run_browser(args.screenshot, args.parts)
+    rows, parts, held = run_browser(args.screenshot, args.parts)
     print()
     print(
-        "| change (10 after 2 warm-ups) | change to repaint, median (min) | page main thread busy, median "
-        "| Chromium CPU, median | server callback wall, median (min) | callback CPU, median "
-        "| server process CPU per change | WebSocket frames to the page | grids built |"
+        "| change (10 after 2 warm-ups) | change to repaint, median (min) "
+        "| every view repainted, median (min) | page main thread busy, median "
+        "| Chromium CPU, median | server callback wall (to the ride curves), median (min) "
+        "| callback CPU, median "
+        "| server: the other views' second bundle | server process CPU per change "
+        "| WebSocket frames to the page | grids built |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for title, r in rows:
         print(
-            f"| {title} | {r['total'][0]:.0f} ms ({r['total'][1]:.0f}) | {r['browser_task']:.0f} ms "
+            f"| {title} | {r['total'][0]:.0f} ms ({r['total'][1]:.0f}) "
+            f"| {r['all'][0]:.0f} ms ({r['all'][1]:.0f}) | {r['browser_task']:.0f} ms "
             f"| {r['browser_cpu']:.0f} ms "
             f"| {r['server'][0]:.0f} ms ({r['server'][1]:.0f}) | {r['server_cpu'][0]:.0f} ms "
+            f"| {r['views']:.0f} ms "
             f"| {r['process_cpu_ms']:.0f} ms | {r['frames']:.0f} | {r['rebuilt']}/{r['n']} |"
         )
+    if held:
+        print()
+        print(
+            "| held key (repeats 33 ms apart, 4 rounds) | last press to repaint of the final value, "
+            "median (min) | presses | designs evaluated |"
+        )
+        print("|---|---|---|---|")
+        for title, r in held:
+            print(
+                f"| {title} | {r['total'][0]:.0f} ms ({r['total'][1]:.0f}) | {r['presses']:.0f} "
+                f"| {r['evaluated']:.0f} |"
+            )
     if parts:
         print()
         print("| page-side update (no server), mean of 20 | main thread busy | renderer CPU |")

@@ -23,7 +23,8 @@ through), ``bundle`` (the source each change's plot and table data arrive throug
 
 The page's copies of the plotted sources, the tables, the state, the plot titles and ranges
 are written by the page itself from ``bundle`` (one message per change, see
-:class:`Bundle`); the server's copies of those models keep their initial values, and what
+:class:`Bundle`; on a served page a design change is two: the ride curves, then the other
+views and the state, ``views_later``); the server's copies of those models keep their initial values, and what
 is shown is held by :class:`ExplorerApp`. Read them in the page, not on the server.
 
 The page keeps its committed state in its address (``?ks=1300000&point=F&coherence=...``):
@@ -60,7 +61,15 @@ from ..ride import DEFINITIONS, PAPER_DEFINITION
 from ..units import KMH_PER_M_S
 from . import _views as V
 from ._bundle import Bundle, combined
-from ._controls import Control, error_div, log_range, make_controls, nice_range, options
+from ._controls import (
+    Control,
+    error_div,
+    log_range,
+    make_controls,
+    nice_range,
+    options,
+    slider_sheet,
+)
 from .engine import (
     BODIES,
     SLIDER_PARAMETERS,
@@ -115,12 +124,25 @@ class ExplorerApp:
     query : dict, optional
         A shared address's state (:func:`railride.explore.engine.state_from_query`): taken
         where valid, the rest refused with a message.
+    views_later : bool
+        A design change sends the ride curves first and the other views (mode table, PSD
+        view, comfort and compare tables, floor map) and the state in a second bundle, from
+        the document's next tick (the server's sessions): the page repaints the ride plot
+        while the server computes the rest. False: one bundle.
     """
 
     def __init__(
-        self, doc: Document, explorer: Explorer, spectrum: str = "fra6", query: dict | None = None
+        self,
+        doc: Document,
+        explorer: Explorer,
+        spectrum: str = "fra6",
+        query: dict | None = None,
+        views_later: bool = False,
     ) -> None:
         self.doc = doc
+        self.views_later = views_later
+        self._views_due = False  # the second bundle of a design change is scheduled
+        self._state_error: str | None = None  # the error of the last state pushed
         self.ex = explorer
         vehicle = explorer.vehicle
         self.overrides: dict[str, float] = {}
@@ -223,7 +245,8 @@ class ExplorerApp:
 
     # ------------------------------------------------------------------ controls
     def _build_controls(self) -> None:
-        self.controls = make_controls(self.ex.vehicle, self._apply)
+        self.slider_sheet = slider_sheet()  # one for every slider of the page
+        self.controls = make_controls(self.ex.vehicle, self._apply, self.slider_sheet)
         self.set_box = TextInput(
             title="any parameter, NAME=VALUE in SI units (as --set)",
             placeholder="e.g. mc=18000 or torsion1.zeta=0.02",
@@ -245,11 +268,27 @@ class ExplorerApp:
         )
         self.point_select.on_change("value", self._on_point_name)
         self.x_control = Control(
-            "x_m", "x from the rear end", "m", self.point.x_m, 0.0, v.L, 0.05, self._apply_point
+            "x_m",
+            "x from the rear end",
+            "m",
+            self.point.x_m,
+            0.0,
+            v.L,
+            0.05,
+            self._apply_point,
+            sheet=self.slider_sheet,
         )
         half = max(2.0, abs(self.point.y_m) * 1.5)
         self.y_control = Control(
-            "y_m", "y to the right", "m", self.point.y_m, -half, half, 0.01, self._apply_point
+            "y_m",
+            "y to the right",
+            "m",
+            self.point.y_m,
+            -half,
+            half,
+            0.01,
+            self._apply_point,
+            sheet=self.slider_sheet,
         )
         if self.point_name in self.ex.points:
             self.x_control.set_reference(self.point.x_m, f"point {self.point_name}")
@@ -295,6 +334,7 @@ class ExplorerApp:
             step=1.0,
             name="speed_range",
             width=350,
+            stylesheets=[self.slider_sheet],
         )
         self.range_slider.on_change("value", self._on_speed_range)
         speeds = self.ex.speeds_m_s * KMH_PER_M_S
@@ -309,6 +349,7 @@ class ExplorerApp:
             step,
             self._apply_speed,
             live=True,
+            sheet=self.slider_sheet,
         )
 
     def _buttons(self) -> None:
@@ -445,14 +486,34 @@ class ExplorerApp:
         if point_name is not None:
             self.point_name = point_name
         self._clear_error()
-        self._push_all()
+        if self.views_later:
+            self._push_ride()
+        else:
+            self._push_all()
         self._last = {
             "server_ms": 1e3 * (time.perf_counter() - t0),
             "cpu_ms": 1e3 * (time.process_time() - c0),
             "rebuilt": result.rebuilt,
         }
-        self._push_state()
+        if not self.views_later:
+            self._push_state()
+            return True
+        self._state_error = None  # committed: the state the second bundle brings has none
+        if not self._views_due:  # one for a burst of changes: it shows the latest
+            self._views_due = True
+            self.doc.add_next_tick_callback(self._push_views)
         return True
+
+    @combined
+    def _push_views(self) -> None:
+        """The second bundle of a design change (``views_later``): the views but the ride
+        plot, and the state (which the page's held slider releases wait for)."""
+        t0 = time.perf_counter()
+        self._views_due = False
+        self._push_modes()
+        self._push_speed()
+        self._last["views_ms"] = 1e3 * (time.perf_counter() - t0)
+        self._push_state(error=self._state_error)  # a value refused meanwhile keeps its message
 
     def _refuse(self, message: str, control: Control | None = None) -> None:
         """Show a refused value's message next to its input (the state keeps it in full)."""
@@ -880,6 +941,7 @@ class ExplorerApp:
         )
 
     def _push_state(self, error: str | None = None) -> None:
+        self._state_error = error  # the last action's (a second bundle still due repeats it)
         self.revision += 1
         text = json.dumps(
             {

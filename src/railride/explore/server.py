@@ -5,6 +5,8 @@
 
 from __future__ import annotations
 
+import functools
+import gc
 import sys
 from collections.abc import Callable
 
@@ -15,7 +17,57 @@ from ..parameters import Vehicle
 from .app import ExplorerApp
 from .engine import Explorer, state_from_query
 
-__all__ = ["make_application", "serve"]
+__all__ = ["freeze_startup_objects", "make_application", "no_nagle", "serve"]
+
+
+def freeze_startup_objects() -> int:
+    """Leave the objects made so far out of every later garbage collection (``gc.freeze``).
+
+    Bokeh, pandas and the engine leave ~160,000 objects that the cyclic collector tracks
+    and that live as long as the server: a full (generation-2) collection walked them all,
+    a 60-100 ms pause of the server that, when it fell into a design change, delayed its
+    repaint by as much (benchmarks/README.md, explorer, fourth pass). After the freeze a full
+    collection walks only the sessions' own objects (~6,000 a page: 1-6 ms). Frozen objects
+    are never collected as cycles (their reference counts still free them): call this once,
+    after start-up.
+
+    Returns
+    -------
+    int
+        The number of objects frozen.
+    """
+    gc.collect()
+    gc.freeze()
+    return gc.get_freeze_count()
+
+
+def no_nagle() -> None:
+    """Send the explorer's WebSocket frames at once (``TCP_NODELAY`` on every connection).
+
+    Tornado leaves Nagle's algorithm on for WebSockets and Bokeh does not turn it off. A Bokeh
+    message is several frames written one after the other (header, metadata, content,
+    buffers): with Nagle's algorithm a small frame waits until the one before it is
+    acknowledged, and the browser delays that acknowledgement (40 ms on Linux). A design
+    change's bundle reached the page 40 ms late in about half of the key presses measured
+    (benchmarks/README.md, explorer, fourth pass). Patches Bokeh's ``WSHandler.open`` of
+    this process once; idempotent.
+    """
+    from bokeh.server.views.ws import WSHandler
+
+    if not getattr(WSHandler.open, "_railride_no_nagle", False):
+        WSHandler.open = _opened_without_nagle(WSHandler.open)  # type: ignore[method-assign]
+
+
+def _opened_without_nagle(opened: Callable) -> Callable:
+    """``opened`` (a WebSocket handler's ``open``), turning Nagle's algorithm off first."""
+
+    @functools.wraps(opened)
+    def open_without_nagle(self, *args, **kwargs):
+        self.set_nodelay(True)
+        return opened(self, *args, **kwargs)
+
+    open_without_nagle._railride_no_nagle = True  # type: ignore[attr-defined]
+    return open_without_nagle
 
 
 def make_application(explorer: Explorer, spectrum: str = "fra6") -> Application:
@@ -36,7 +88,7 @@ def make_application(explorer: Explorer, spectrum: str = "fra6") -> Application:
     def start(doc) -> None:
         request = getattr(doc.session_context, "request", None)
         arguments = getattr(request, "arguments", None) or {}
-        ExplorerApp(doc, explorer, spectrum, state_from_query(arguments))
+        ExplorerApp(doc, explorer, spectrum, state_from_query(arguments), views_later=True)
 
     return Application(FunctionHandler(start))
 
@@ -96,9 +148,13 @@ def serve(
     # the explorer's worker thread gets the GIL within 0.5 ms, not Python's 5 ms: its matrix
     # product (without the GIL) starts while this thread builds the page's tables
     sys.setswitchinterval(5e-4)
+    no_nagle()
     explorer = Explorer(vehicle, points)
     first = next(iter(points.values()), None) or explorer.custom_point(vehicle.L / 2, 0.0)
     explorer.evaluate({}, first, spectrum)  # grid and kernel ready before the first page
+    import bokeh.server.views.ws  # noqa: F401 (its objects frozen with the rest)
+
+    freeze_startup_objects()
     try:
         server = Server(
             {"/": make_application(explorer, spectrum)},
