@@ -124,3 +124,30 @@ ALL_TARGETS = (
         else []
     )
 )
+
+
+def cancel_scheduler_timer():
+    """Cancel the re-evaluation timer Snakemake's job scheduler leaves pending at the end.
+
+    Snakemake 9's job-rate limiter (--max-jobs-per-timespan, default 100/1s) starts a
+    threading.Timer of 1 s after every scheduling round; the last one outlives the run, and
+    the interpreter waits for it before exiting: every run ended ~1 s after its last job
+    (measured with a one-job workflow: 2.1 -> 1.1 s; benchmarks/README.md, "The pipeline under
+    10 s"). Cancelling it only drops a re-evaluation that can no longer schedule anything.
+    Timers of other modules are left alone.
+    """
+    import threading
+
+    for t in threading.enumerate():
+        if isinstance(t, threading.Timer) and getattr(t.function, "__module__", "") == (
+            "snakemake.scheduling.job_scheduler"
+        ):
+            t.cancel()
+
+
+onsuccess:
+    cancel_scheduler_timer()
+
+
+onerror:
+    cancel_scheduler_timer()
