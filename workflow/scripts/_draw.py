@@ -107,8 +107,105 @@ def share_text_metrics() -> None:
     mtext._railride_shared = True
 
 
+def share_text_layouts() -> None:
+    """Lay out each text (string, font, alignment, rotation, renderer kind, dpi) once per
+    process, not once per measure and draw.
+
+    ``Text._get_layout`` returns the text's box and line offsets relative to its anchor (no
+    position in it), and matplotlib calls it afresh every time a text is measured or drawn:
+    each tick label of a figure ~6 times (the layout's two passes, the spines' and the shared
+    axes' extents, the PNG and the PDF draws), and the same labels recur from figure to figure.
+    The key holds everything the layout reads (the text, its font, line spacing, alignments,
+    rotation and its mode, math parsing, the renderer's kind and dpi, the figure's dpi, the
+    hinting settings); wrapped texts (whose lines depend on their position) are laid out as
+    before. Callers only read the result, so sharing it changes no pixel.
+    """
+    import matplotlib.text as mtext
+
+    layout = getattr(mtext.Text, "_get_layout", None)
+    if layout is None or getattr(mtext.Text, "_railride_layouts_shared", False):
+        return
+    memo: dict = {}
+    rc = matplotlib.rcParams
+
+    def layout_shared(self, renderer):
+        if self.get_wrap():
+            return layout(self, renderer)
+        key = (
+            type(renderer),
+            type(getattr(renderer, "_renderer", None)),  # a mixed-mode renderer's vector one
+            getattr(renderer, "dpi", None),
+            self.get_figure(root=True).dpi,
+            self.get_text(),
+            tuple(self._fontproperties.__dict__.values()),
+            self.get_usetex(),
+            self.get_parse_math(),
+            self._linespacing,
+            self._get_multialignment(),
+            self.get_rotation(),
+            self.get_rotation_mode(),
+            self._horizontalalignment,
+            self._verticalalignment,
+            rc["text.hinting"],
+            rc["text.hinting_factor"],
+        )
+        if key not in memo:
+            memo[key] = layout(self, renderer)
+        return memo[key]
+
+    mtext.Text._get_layout = layout_shared
+    mtext.Text._railride_layouts_shared = True
+
+
+def share_tick_updates(fig) -> None:
+    """Compute each axis's ticks (locations, labels, the ticks in view) once while what they
+    depend on is unchanged, not at every measure and draw.
+
+    ``Axis._update_ticks`` runs the locators and formatters and sets every tick's position and
+    label; matplotlib calls it for each measure of the axis, of its spines and of the axes that
+    share it (in the layout ~4 times per axis and pass) and again in each save: ~100 calls per
+    figure. Here an axis keeps the ticks of its last update and returns them again while its
+    view interval, the axes' position, the figure's size in inches, its scale, locators and
+    formatters are the same (the ticks are laid out in inches: the PDF's 72 dpi gets the PNG's
+    ticks, as matplotlib would compute them). For a figure that is only laid out and saved
+    after it is built (nothing else sets a tick's position or label); the pixels are the same.
+    """
+    for ax in fig.axes:
+        for axis in getattr(ax, "_axis_map", {}).values():
+            update = getattr(axis, "_update_ticks", None)
+            if update is None or "_update_ticks" in vars(axis):
+                continue
+            last: list = [None, None]  # key, ticks in view
+
+            def update_shared(axis=axis, ax=ax, update=update, last=last):
+                key = (
+                    tuple(axis.get_view_interval()),
+                    ax._position.bounds,
+                    fig.bbox_inches.bounds,
+                    axis._scale,
+                    axis.get_major_locator(),
+                    axis.get_minor_locator(),
+                    axis.get_major_formatter(),
+                    axis.get_minor_formatter(),
+                )
+                if last[0] != key:
+                    last[1] = update()
+                    last[0] = key
+                return last[1]
+
+            axis._update_ticks = update_shared
+
+
 def freeze_layout(fig) -> None:
-    """Run the figure's layout engine once and remove it (the axes keep their positions)."""
+    """Run the figure's layout engine once and remove it (the axes keep their positions).
+
+    Text measures and layouts, mathtext parses (process-wide) and the axes' ticks (for this
+    figure, which is then only saved) are shared from here on: see the ``share_*`` functions.
+    """
+    share_mathtext_parses()
+    share_text_metrics()
+    share_text_layouts()
+    share_tick_updates(fig)
     engine = fig.get_layout_engine()
     if engine is not None:
         engine.execute(fig)
@@ -125,8 +222,6 @@ def draw(sm, name, frames):
     renderer and with it the text metrics and mathtext already computed (a third of the text
     layouts fewer; the axes move by a fraction of a pixel at most).
     """
-    share_mathtext_parses()
-    share_text_metrics()
     marks = sm.params.get("marks_kmh", None)
     png, pdf = getattr(sm.output, f"{name}_png"), getattr(sm.output, f"{name}_pdf")
     cpu = [time.process_time()]
