@@ -504,9 +504,72 @@ def save_figure(fig: Figure, paths: Iterable[str | os.PathLike]) -> list[Path]:
         # zlib level 1 for PNG: the same pixels, files ~10 % larger, the compression ~40 %
         # faster (at the default level 6 it was a tenth of a figure's drawing time)
         extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}
+        png = _agg_png(fig) if fmt == "png" else None
 
-        def fill(tmp: str, fmt=fmt, metadata=metadata, extra=extra) -> None:
-            fig.savefig(tmp, format=fmt, metadata=metadata, **extra)
+        def fill(tmp: str, fmt=fmt, metadata=metadata, extra=extra, png=png) -> None:
+            if png is not None:
+                Path(tmp).write_bytes(png)
+            else:
+                fig.savefig(tmp, format=fmt, metadata=metadata, **extra)
 
         out.append(write_atomic(path, fill))
     return out
+
+
+def _agg_png(fig: Figure) -> bytes | None:
+    """The PNG of a figure on an Agg canvas, encoded here; None for another canvas.
+
+    The pixels are those ``savefig(format="png")`` writes (the same save, to raw RGBA), but
+    encoded in ~0.02 s instead of Pillow's ~0.05 s (Pillow filters every row with each of the
+    five PNG filters to pick one; here every row has filter 2, "up", and zlib level 1): RGB
+    when the image is opaque (always, for a figure with a face colour), else RGBA, the dpi in
+    the pHYs chunk, no text chunks. Files ~10 % smaller than Pillow's at level 1.
+    """
+    import io as _io
+
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not isinstance(fig.canvas, FigureCanvasAgg):
+        return None
+    buf = _io.BytesIO()
+    fig.savefig(buf, format="rgba")
+    renderer = getattr(fig.canvas, "renderer", None)  # the one the save drew with
+    if renderer is None:
+        return None
+    w, h = int(renderer.width), int(renderer.height)
+    raw = buf.getbuffer()
+    if w < 1 or h < 1 or raw.nbytes != w * h * 4:
+        return None
+    rgba = np.frombuffer(raw, np.uint8).reshape(h, w * 4)
+    channels = 3 if (rgba[:, 3::4] == 255).all() else 4
+    up = np.empty_like(rgba)  # filter "up": each byte minus the byte above it (modulo 256)
+    up[0] = rgba[0]
+    np.subtract(rgba[1:], rgba[:-1], out=up[1:])
+    rows = np.empty((h, 1 + w * channels), np.uint8)
+    rows[:, 0] = 2  # the filter's number, first byte of each row
+    rows[:, 1:].reshape(h, w, channels)[...] = up.reshape(h, w, 4)[..., :channels]
+    return _png_file(w, h, channels, float(renderer.dpi), rows.tobytes())
+
+
+def _png_file(w: int, h: int, channels: int, dpi: float, filtered: bytes) -> bytes:
+    """A PNG file (8 bits per channel, RGB or RGBA) from its filtered rows, dpi in pHYs."""
+    import struct
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return (
+            struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+        )
+
+    per_metre = int(dpi / 0.0254 + 0.5)
+    colour = {3: 2, 4: 6}[channels]  # PNG colour types: truecolour, truecolour with alpha
+    return b"".join(
+        (
+            b"\x89PNG\r\n\x1a\n",
+            chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, colour, 0, 0, 0)),
+            chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)),
+            chunk(b"IDAT", zlib.compress(filtered, 1)),
+            chunk(b"IEND", b""),
+        )
+    )
