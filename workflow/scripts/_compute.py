@@ -45,8 +45,51 @@ def _ride_sweeps(sm, setup):
     return F.ride_sweeps(setup, speeds, sm.params.ride_index, f_band_hz=band(o))
 
 
+def import_scipy_signal() -> None:
+    """Import scipy.signal (Fig. 16's simulator filters with it) without the notes it writes
+    into ~650 docstrings while it is imported.
+
+    scipy (1.15 and later) parses the docstring of every function it declares array-API
+    capabilities for (``scipy._lib._array_api.xp_capabilities``, numpydoc parsing) to append
+    a table of backends: ~0.26 of the import's ~0.62 s of CPU, a twentieth of this job. For the
+    import the parser is replaced by one that keeps the docstring as it is; it is put back
+    afterwards. The functions are the same objects, only their docstrings lack that table.
+    Without the private name (another scipy) scipy.signal is imported as it is.
+    """
+    import sys
+
+    if "scipy.signal" in sys.modules:
+        return
+    try:
+        import scipy._lib._array_api as xa
+    except ImportError:
+        xa = None
+    parser = getattr(xa, "FunctionDoc", None)
+    if parser is None:
+        import scipy.signal
+
+        return
+
+    class KeepDoc:  # what xp_capabilities uses of the parser: doc["Notes"], str(doc)
+        def __init__(self, f):
+            self.doc = f.__doc__ or ""
+
+        def __getitem__(self, section):
+            return []
+
+        def __str__(self):
+            return "\n" + self.doc  # the first line (a signature) is dropped by the caller
+
+    xa.FunctionDoc = KeepDoc
+    try:
+        import scipy.signal  # noqa: F401
+    finally:
+        xa.FunctionDoc = parser
+
+
 def _fig16(sm, o, coherence) -> dict:
     """Both frames of Fig. 16 (railride.simcheck), with the inputs' names as columns."""
+    import_scipy_signal()
     from railride import simcheck
     from railride.model import build_model
     from railride.units import kmh_to_m_s
