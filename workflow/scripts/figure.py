@@ -10,11 +10,10 @@ Every file is written atomically; see ``_compute.compute`` and ``_draw.draw`` fo
 
 import gc
 
-# No cyclic garbage collection while the libraries are imported (they make next to no cyclic
-# garbage, and their ~200 young-generation collections cost CPU for nothing); their objects
-# are then frozen (moved out of the collected generations), so that the full collections among
-# the figures' artists do not walk them again: the collections took 0.35 and 0.30 s of CPU in
-# the two batch jobs, 0.26 and 0.17 s so.
+# No cyclic garbage collection in this job: it makes a fixed, small set of files, and the
+# collections (~500, walking the libraries' objects again and again) took 0.35 and 0.30 s of
+# CPU in the two batch jobs; their cyclic garbage (the figures' artists, ~30 MB in all) is left
+# to the end of the process (peak memory ~230 -> ~260 MB and ~280 -> ~310 MB).
 gc.disable()
 
 from _common import start_log, write_csv, write_text  # noqa: I001  (sets BLAS threads first)
@@ -27,10 +26,6 @@ log = start_log(sm)
 # The items this job makes: those of the ``figures`` param (its batch) with outputs here
 # (every item writes its data, or for the errata page its HTML).
 names = [n for n in sm.params.figures if any(hasattr(sm.output, f"{n}_{k}") for k in KEYS)]
-if any(hasattr(sm.output, f"{n}_png") for n in names):
-    import _draw  # noqa: F401  (matplotlib only where something is drawn)
-gc.freeze()
-gc.enable()
 for name in names:
     frames = compute(sm, name)
     for kind, value in frames.items():
