@@ -54,14 +54,18 @@ def _ct(stats, pred) -> float:
 
 def _split(stats) -> dict[str, float]:
     """The profiled time of one job by kind of work (seconds, under the profiler)."""
-    png = _ct(stats, lambda f, n: n == "print_png")
+    # a PNG is saved by matplotlib (print_png) or, on an Agg canvas, drawn to raw RGBA
+    # (print_raw) and encoded by railride.io._agg_png
+    png_draw = _ct(stats, lambda f, n: n in ("print_png", "print_raw"))
+    png = max(png_draw, _ct(stats, lambda f, n: n == "_agg_png" and f.endswith("io.py")))
     pdf = _ct(stats, lambda f, n: n == "print_pdf")
     savefig = _ct(stats, lambda f, n: n == "savefig" and f.endswith("matplotlib/figure.py"))
     freeze = _ct(stats, lambda f, n: n == "freeze_layout")
+    plots = ("railride/plots.py", "replication/plots.py", "replication/plots_speed.py")
     build = sum(
         ct
         for (f, _, n), (_, _, _, ct, callers) in stats.stats.items()
-        if f.endswith("railride/plots.py") and any(c[0].endswith("_draw.py") for c in callers)
+        if f.endswith(plots) and any(c[0].endswith("_draw.py") for c in callers)
     )
     imports = sum(
         ct
@@ -74,7 +78,7 @@ def _split(stats) -> dict[str, float]:
         "compute (railride)": _ct(stats, lambda f, n: n == "compute" and f.endswith("_compute.py")),
         "build the Figure": build,
         # savefig lays a figure with a layout engine out in an extra complete draw
-        "layout": max(0.0, savefig - png - pdf) + freeze,
+        "layout": max(0.0, savefig - png_draw - pdf) + freeze,
         "save PNG": png,
         "save PDF": pdf,
         "write CSV": _ct(stats, lambda f, n: n == "write_csv" and f.endswith("_common.py")),
