@@ -4,9 +4,9 @@ Oracle: matplotlib itself without them. The same figures (log axes with mathtext
 and minor ticks, shared and twin axes, a legend, rotated and multi-line texts, a constrained
 layout, the figure grown below its frozen layout as ``_common.mark_reading`` does, and a second
 save after the view limits changed) are drawn in two fresh processes, once with
-``_draw.freeze_layout`` (text measures, layouts, mathtext parses and ticks shared) and once with
-the layout engine run and removed by hand; the PNGs must have equal pixels and the PDFs equal
-bytes. The shortcuts patch matplotlib process-wide, hence the subprocesses.
+``_draw.freeze_layout`` (text measures, layouts, glyph layouts, mathtext parses and ticks
+shared) and once with the layout engine run and removed by hand; the PNGs must have equal
+pixels and the PDFs equal bytes. The shortcuts patch matplotlib process-wide, hence the subprocesses.
 """
 
 from __future__ import annotations

@@ -157,6 +157,51 @@ def share_text_layouts() -> None:
     mtext.Text._railride_layouts_shared = True
 
 
+def share_glyph_layouts() -> None:
+    """Shape each string (FreeType/raqm layout of its glyphs) once per process for the Agg
+    renderer, per font, size and dpi, not once per draw.
+
+    ``RendererAgg.draw_text`` prepares the font (its size at the renderer's dpi) and asks it
+    for the glyphs' positions relative to the text's origin (``FT2Font._layout``, ~0.5 ms a
+    string); the same strings (tick labels, axis labels, legend entries) recur from figure to
+    figure. The prepared font is handed out wrapped, with its ``_layout`` results kept by
+    (font, size, dpi, string, flags and options); everything else is the font's own. The
+    glyphs are rendered at the text's position afterwards as before, so no pixel changes.
+    """
+    from matplotlib.backends.backend_agg import RendererAgg
+
+    prepare = getattr(RendererAgg, "_prepare_font", None)
+    if prepare is None or getattr(RendererAgg, "_railride_shared", False):
+        return
+    memo: dict = {}
+
+    class SharedLayout:
+        __slots__ = ("_font", "_key")
+
+        def __init__(self, font, key):
+            self._font, self._key = font, key
+
+        def _layout(self, text, *args, **kwargs):
+            try:
+                key = (self._key, text, args, tuple(kwargs.items()))
+                hit = memo.get(key)
+            except TypeError:  # an option that cannot be a key (a list of language ranges)
+                return self._font._layout(text, *args, **kwargs)
+            if hit is None:
+                hit = memo[key] = self._font._layout(text, *args, **kwargs)
+            return hit
+
+        def __getattr__(self, name):
+            return getattr(self._font, name)
+
+    def prepare_shared(self, font_prop):
+        font = prepare(self, font_prop)
+        return SharedLayout(font, (font, font_prop.get_size_in_points(), self.dpi))
+
+    RendererAgg._prepare_font = prepare_shared
+    RendererAgg._railride_shared = True
+
+
 def share_tick_updates(fig) -> None:
     """Compute each axis's ticks (locations, labels, the ticks in view) once while what they
     depend on is unchanged, not at every measure and draw.
@@ -205,6 +250,7 @@ def freeze_layout(fig) -> None:
     share_mathtext_parses()
     share_text_metrics()
     share_text_layouts()
+    share_glyph_layouts()
     share_tick_updates(fig)
     engine = fig.get_layout_engine()
     if engine is not None:
