@@ -161,10 +161,9 @@ def items_params(names):
 # The default target makes the items in two batch jobs, one process each, so that the
 # interpreter, numpy, pandas, matplotlib and the library are imported twice instead of once per
 # item (the imports were 18 of the 32 CPU-s of the per-item jobs). Balanced for two cores:
-# Figs. 6 and 9 (the floor layout and the rail coherence, ~0.3 s each) go with the speed
-# figures, whose job also imports scipy.signal and runs Fig. 16's simulation
-# (benchmarks/README.md).
-SPEED_BATCH = ["ride_sweeps", *SWEEP_FIGURES, "fig06", "fig09", "fig16"]
+# Fig. 9 (the rail coherence, ~0.3 s) goes with the speed figures, whose job also imports
+# scipy.signal and runs Fig. 16's simulation (benchmarks/README.md).
+SPEED_BATCH = ["ride_sweeps", *SWEEP_FIGURES, "fig09", "fig16"]
 BATCHES = {
     "figures_psd": [n for n in ITEMS if n not in SPEED_BATCH],
     "figures_speed": SPEED_BATCH,
