@@ -36,16 +36,19 @@ def _pixels(path):
         return np.asarray(im.convert("RGBA")), im.mode, im.info.get("dpi")
 
 
+@pytest.mark.parametrize("bbox", ["standard", "tight"])
 @pytest.mark.parametrize("transparent", [False, True])
 @pytest.mark.parametrize("agg", [True, False])
-def test_png_has_matplotlibs_pixels_and_dpi(tmp_path, agg, transparent):
+def test_png_has_matplotlibs_pixels_and_dpi(tmp_path, agg, transparent, bbox):
     fig = _figure(agg, transparent)
-    with matplotlib.rc_context({"savefig.dpi": 150}):
+    with matplotlib.rc_context({"savefig.dpi": 150, "savefig.bbox": bbox}):
         save_figure(fig, [tmp_path / "ours.png"])
         fig.savefig(tmp_path / "theirs.png", format="png")
     ours, mode, dpi = _pixels(tmp_path / "ours.png")
     theirs, _, their_dpi = _pixels(tmp_path / "theirs.png")
-    assert ours.shape == theirs.shape == (345, 465, 4)  # 3.1 x 2.3 in at 150 dpi
+    assert ours.shape == theirs.shape
+    if bbox == "standard":
+        assert ours.shape == (345, 465, 4)  # 3.1 x 2.3 in at 150 dpi
     assert np.array_equal(ours, theirs)
     assert dpi == pytest.approx(their_dpi, abs=1e-3)
     # opaque images without their alpha channel, transparent ones with it
