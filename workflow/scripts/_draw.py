@@ -123,7 +123,11 @@ def share_text_layouts() -> None:
     import matplotlib.text as mtext
 
     layout = getattr(mtext.Text, "_get_layout", None)
-    if layout is None or getattr(mtext.Text, "_railride_layouts_shared", False):
+    if (
+        layout is None
+        or not hasattr(mtext.Text, "_get_multialignment")  # what the key reads (3.11)
+        or getattr(mtext.Text, "_railride_layouts_shared", False)
+    ):
         return
     memo: dict = {}
     rc = matplotlib.rcParams
@@ -135,7 +139,7 @@ def share_text_layouts() -> None:
             type(renderer),
             type(getattr(renderer, "_renderer", None)),  # a mixed-mode renderer's vector one
             getattr(renderer, "dpi", None),
-            self.get_figure(root=True).dpi,
+            self.figure.dpi,  # a subfigure's is its root figure's
             self.get_text(),
             tuple(self._fontproperties.__dict__.values()),
             self.get_usetex(),
