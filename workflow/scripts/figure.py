@@ -8,6 +8,14 @@ Figs. 12-15 are the item ``ride_sweeps``.
 Every file is written atomically; see ``_compute.compute`` and ``_draw.draw`` for the params.
 """
 
+import gc
+
+# No cyclic garbage collection in this job: it makes a fixed, small set of files, and the
+# collections (~500, walking the libraries' objects again and again) took 0.35 and 0.30 s of
+# CPU in the two batch jobs; their cyclic garbage (the figures' artists, ~30 MB in all) is left
+# to the end of the process (peak memory ~230 -> ~260 MB and ~280 -> ~310 MB).
+gc.disable()
+
 from _common import start_log, write_csv, write_text  # noqa: I001  (sets BLAS threads first)
 
 from _compute import compute
