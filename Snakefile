@@ -9,7 +9,16 @@
 # a result comes from config/config.yaml (validated against workflow/schemas/), a rule's
 # params or a tracked input file.
 
-from snakemake.utils import min_version, validate
+import sys
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version
+
+# the workflow's helpers: workflow/scripts/_config_check.py checks the config (the schema, and
+# what the schema cannot express, in workflow/rules/common.smk)
+sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+from _config_check import ConfigError, check_schema
 
 min_version("9.0")
 
@@ -17,7 +26,10 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+try:
+    check_schema(config, Path(workflow.basedir) / "workflow/schemas/config.schema.yaml")
+except ConfigError as exc:
+    raise WorkflowError(f"invalid configuration: {exc}") from None
 
 
 report: "workflow/report/workflow.rst"

@@ -18,7 +18,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
-from _config_check import ConfigError, check_config
+from _config_check import ConfigError, check_config, check_schema
 
 #: Subprocess timeout: a guard against a hang only, never a time limit (the slowest run here
 #: takes about a minute on a quiet machine and several under load; an hour is >= 10x that).
@@ -161,3 +161,44 @@ def test_a_bad_study_sheet_stops_snakemake_before_any_job(tmp_path):
     assert "study 'damping', scenario 'bad'" in out and "'cs'" in out, out[-2000:]
     assert "-1.0: expected >= 0 N s/m" in out, out[-2000:]
     assert not (tree / "results").exists()
+
+
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+
+
+@pytest.mark.parametrize(
+    "key, value, match",
+    [
+        ("ride_index", "bogus", r"key 'ride_index': 'bogus' is not one of"),
+        ("ride.speeds.step_m_s", "fast", r"key 'ride.speeds.step_m_s': 'fast' is not of type"),
+        ("fig07.points", [], r"key 'fig07.points'"),
+    ],
+)
+def test_the_schema_check_names_the_key(key, value, match):
+    # Oracle: the schema's own types and enums (workflow/schemas/config.schema.yaml); the
+    # shipped config passes
+    check_schema(CONFIG, SCHEMA)
+    bad = copy.deepcopy(CONFIG)
+    _set(bad, key, value)
+    with pytest.raises(ConfigError, match=match):
+        check_schema(bad, SCHEMA)
+
+
+def test_parsing_the_workflow_imports_no_pandas():
+    """The Snakefile's checks run in every invocation before any job: snakemake.utils.validate
+    imported pandas (~0.3 s) to ask whether the config is a data frame."""
+    code = (
+        "import runpy, sys; sys.argv = ['snakemake', '-n', '--quiet', 'all']; rc = 0\n"
+        "try:\n    runpy.run_path({!r}, run_name='__main__')\n"
+        "except SystemExit as e:\n    rc = e.code\n"
+        "print(rc, 'pandas' in sys.modules)"
+    ).format(str(Path(sys.executable).with_name("snakemake")))
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=HANG_GUARD_S,
+        check=False,
+    )
+    assert out.stdout.strip().splitlines()[-1] in ("0 False", "None False"), out.stderr[-2000:]

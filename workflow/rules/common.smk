@@ -1,12 +1,11 @@
 # Shared definitions: input files, library sources, target lists; the config checks.
 
 import os
-import sys
 from pathlib import Path
 
 # What the schema cannot check (NaN, min < max, sweep size, point names and modes present in
-# their files, spectrum coverage), before any job runs; the error names the config key.
-sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+# their files, spectrum coverage), before any job runs; the error names the config key. (The
+# Snakefile put workflow/scripts/ on the path and checked the schema.)
 from _config_check import ConfigError, check_config, figures_settings
 from snakemake.exceptions import WorkflowError
 

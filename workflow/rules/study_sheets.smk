@@ -6,35 +6,41 @@
 
 STUDIES_CFG = config.get("studies", {})
 STUDY_NAMES = list(STUDIES_CFG.get("sheets", []))
-# absolute: validate() resolves a relative schema path against the file being parsed, which
-# is not known when an input function runs
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 SENSITIVITY_SHEET = STUDIES_CFG.get("sensitivity")
 _SHEETS = {}
 
 
+def _checked(sheet, schema):
+    """``sheet`` (a path) once its YAML passes the schema workflow/schemas/``schema``."""
+    import yaml
+
+    with open(sheet, encoding="utf-8") as fh:
+        data = yaml.safe_load(fh)
+    try:
+        check_schema(data, SCHEMAS / schema)
+    except ConfigError as exc:
+        raise WorkflowError(f"{sheet}: {exc}") from None
+    return sheet
+
+
 def study(name):
     """The study sheet config/studies/<name>.yaml (railride.studies.Study), checked."""
     if name not in _SHEETS:
-        import yaml
         from railride.studies import load_study
 
         sheet = f"config/studies/{name}.yaml"
-        with open(sheet, encoding="utf-8") as fh:
-            validate(yaml.safe_load(fh), str(SCHEMAS / "study.schema.yaml"))
-        _SHEETS[name] = load_study(sheet)
+        _SHEETS[name] = load_study(_checked(sheet, "study.schema.yaml"))
     return _SHEETS[name]
 
 
 def sensitivity_sheet():
     """The sensitivity sheet (railride.sensitivity.load_sheet), checked."""
     if SENSITIVITY_SHEET not in _SHEETS:
-        import yaml
         from railride.sensitivity import load_sheet
 
-        with open(SENSITIVITY_SHEET, encoding="utf-8") as fh:
-            validate(yaml.safe_load(fh), str(SCHEMAS / "sensitivity.schema.yaml"))
-        _SHEETS[SENSITIVITY_SHEET] = load_sheet(SENSITIVITY_SHEET)
+        sheet = _checked(SENSITIVITY_SHEET, "sensitivity.schema.yaml")
+        _SHEETS[SENSITIVITY_SHEET] = load_sheet(sheet)
     return _SHEETS[SENSITIVITY_SHEET]
 
 

@@ -27,7 +27,7 @@ from pathlib import Path
 
 from railride.units import KMH_PER_M_S
 
-__all__ = ["ConfigError", "check_config", "figures_settings"]
+__all__ = ["ConfigError", "check_config", "check_schema", "figures_settings"]
 
 #: Speeds per sweep without railride importable (railride._checks.MAX_SPEEDS otherwise).
 _FALLBACK_MAX_SPEEDS = 100_000
@@ -35,6 +35,34 @@ _FALLBACK_MAX_SPEEDS = 100_000
 
 class ConfigError(ValueError):
     """A config value that cannot work; the message names the key."""
+
+
+def check_schema(config: Mapping, schema_path: str | Path) -> None:
+    """Check ``config`` against the JSON schema (draft 2020-12) at ``schema_path``.
+
+    The schema sets no defaults and refers only to its own ``$defs``, so the validator of the
+    ``jsonschema`` package alone does what ``snakemake.utils.validate`` does here, without
+    importing pandas (which that function imports to see whether the data are a data frame:
+    ~0.3 s of every Snakemake invocation, before any job starts).
+
+    Raises
+    ------
+    ConfigError
+        For the first problem (by key path): the key, its value and the schema's message.
+    """
+    import jsonschema
+    import yaml
+
+    with open(schema_path, encoding="utf-8") as fh:
+        schema = yaml.safe_load(fh)
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema).iter_errors(config),
+        key=lambda e: [str(k) for k in e.absolute_path],
+    )
+    if errors:
+        e = errors[0]
+        key = ".".join(str(k) for k in e.absolute_path) or "(the whole file)"
+        raise ConfigError(f"key {key!r}: {e.message} (schema {Path(schema_path).name})")
 
 
 def _fail(key: str, value: object, expected: str) -> ConfigError:
