@@ -192,4 +192,4 @@ def test_replication_untouched_and_default_target_plans_no_study(tree, replicati
         assert f"rule {rule}" not in text, rule
     assert "rule table3" not in text  # built before the studies and still up to date
     # (the dry run does plan the rest: the figure batches of the default target)
-    assert "rule figures_psd" in text
+    assert "rule figures:" in text

@@ -81,7 +81,7 @@ def run(tree):
 def test_default_target_draws_the_items_in_batches(run):
     # the figure items in the batch jobs (one process for several items), none by its own rule
     jobs = set((run / "first_run_jobs.txt").read_text().split())
-    assert {"figures_psd", "figures_speed"} <= jobs, jobs
+    assert "figures" in jobs, jobs
     assert not jobs & set(FIGURES + ["fig16", "table3", "errata", "ride_sweeps"]), jobs
 
 
@@ -208,7 +208,7 @@ def test_forcerun_one_figure_redraws_that_figure_only(run):
         (("results/intermediate/ride_sweeps.csv", "--forcerun", "ride_sweeps"), {"ride_sweeps"}),
         (("--until", "fig12", "--forcerun", "fig12", "fig13"), {"fig12"}),
         # the batches themselves
-        (("--forcerun", "figures_speed"), {"figures_speed"}),
+        (("--forcerun", "figures"), {"figures"}),
     ],
 )
 def test_the_rule_named_is_the_rule_that_runs(run, args, expected):
@@ -238,7 +238,7 @@ def test_list_rules_names_every_item_and_batch():
     assert proc.returncode == 0, proc.stderr[-2000:]
     listed = set(re.findall(r"^(\w+)", proc.stdout, flags=re.MULTILINE))
     items = FIGURES + ["fig16", "table3", "errata", "ride_sweeps"]
-    assert set(items + ["figures_psd", "figures_speed"]) <= listed
+    assert set(items + ["figures"]) <= listed
 
 
 @pytest.mark.parametrize(

@@ -151,5 +151,5 @@ def test_the_default_target_draws_the_items_in_their_batches(tree):
     # the batches (one process each) make every item's files; no item's own rule runs
     jobs = _dry_run(tree)
     items = {"ride_sweeps", "table3", "errata"} | {f"fig{n:02d}" for n in range(3, 17)}
-    assert {"figures_psd", "figures_speed", "validation"} <= jobs, jobs
+    assert {"figures", "validation"} <= jobs, jobs
     assert not jobs & items, jobs

@@ -158,16 +158,13 @@ def items_params(names):
     return p
 
 
-# The default target makes the items in two batch jobs, one process each, so that the
-# interpreter, numpy, pandas, matplotlib and the library are imported twice instead of once per
-# item (the imports were 18 of the 32 CPU-s of the per-item jobs). Balanced for two cores:
-# Fig. 9 (the rail coherence, ~0.3 s) goes with the speed figures, whose job also imports
-# scipy.signal and runs Fig. 16's simulation (benchmarks/README.md).
-SPEED_BATCH = ["ride_sweeps", *SWEEP_FIGURES, "fig09", "fig16"]
-BATCHES = {
-    "figures_psd": [n for n in ITEMS if n not in SPEED_BATCH],
-    "figures_speed": SPEED_BATCH,
-}
+# The default target makes the items in one batch job, one process, so that the interpreter,
+# numpy, pandas, matplotlib and the library are imported once instead of once per item (the
+# imports were 18 of the 32 CPU-s of the per-item jobs). One batch, not two: the verdict chain
+# is one job of about the same CPU (rule validation), so the two jobs fill the two cores of
+# `--cores 2` together, and a second figure batch would import everything once more
+# (benchmarks/README.md, "The pipeline under 10 s").
+BATCHES = {"figures": ITEMS}
 BATCH_OF = {name: batch for batch, names in BATCHES.items() for name in names}
 
 
