@@ -53,8 +53,8 @@ def check_schema(config: Mapping, schema_path: str | Path) -> None:
     import jsonschema
     import yaml
 
-    with open(schema_path, encoding="utf-8") as fh:
-        schema = yaml.safe_load(fh)
+    with open(schema_path, encoding="utf-8") as fh:  # libyaml's loader where installed: ~10x
+        schema = yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     errors = sorted(
         jsonschema.Draft202012Validator(schema).iter_errors(config),
         key=lambda e: [str(k) for k in e.absolute_path],
