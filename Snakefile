@@ -29,7 +29,7 @@ configfile: "config/config.yaml"
 try:
     check_schema(config, Path(workflow.basedir) / "workflow/schemas/config.schema.yaml")
 except ConfigError as exc:
-    raise WorkflowError(f"invalid configuration: {exc}") from None
+    raise WorkflowError(f"invalid configuration (schema validation): {exc}") from None
 
 
 report: "workflow/report/workflow.rst"
