@@ -13,6 +13,7 @@ the whole module.
 
 from __future__ import annotations
 
+import functools
 import html
 import json
 import os
@@ -192,6 +193,97 @@ def test_a_design_change_reaches_the_page_in_one_bundle(explorer):
     np.testing.assert_array_equal(app.bundle.data["values"][0][c["o"] : c["o"] + c["n"]], index)
 
 
+def test_a_served_design_change_sends_the_ride_curves_first(explorer):
+    """A served page (``views_later``) gets a design change in two bundles: the ride curves at
+    once, the other views and the state from the document's next tick (the page repaints the
+    ride plot meanwhile); the two together carry what the single bundle carries."""
+    from bokeh.document import Document
+
+    from railride.explore.app import ExplorerApp
+
+    bundles = {}
+    for later in (False, True):
+        doc = Document()
+        app = ExplorerApp(doc, explorer, views_later=later)
+        sent: list = []
+
+        def record(attr, old, new, sent=sent):
+            sent.append(json.loads(new["meta"][0]))
+
+        app.bundle.on_change("data", record)
+        app.controls["ks"].slider.value = 1.31e6
+        app.controls["ks"]._on_slider("value_throttled", None, 1.31e6)
+        ticks = list(doc.session_callbacks)
+        assert later or (len(sent) == 1 and not ticks)
+        if later:
+            assert len(sent) == 1 and len(ticks) == 1
+            assert "state" not in sent[0]["props"] and "floor_map" not in sent[0]["sources"]
+            assert "ride_current_flexible" in sent[0]["sources"]
+            ticks[0].callback()
+        assert "state" in sent[-1]["props"] and "floor_map" in sent[-1]["sources"]
+        bundles[later] = (
+            {(s, c) for m in sent for s, cols in m["sources"].items() for c in cols},
+            {k for m in sent for k in m["props"]},
+            app.result.index("flexible", app.coherence),
+        )
+    assert bundles[True][:2] == bundles[False][:2]
+    np.testing.assert_array_equal(bundles[True][2], bundles[False][2])
+    # a value refused before the second bundle left: the state it brings keeps the message
+    app.controls["ks"]._on_slider("value_throttled", None, 1.32e6)
+    app.controls["ks"]._on_text("value", None, "-5")
+    refused = json.loads(app._sent_props["state"])["error"]
+    assert refused and "ks" in refused
+    for cb in list(doc.session_callbacks):
+        doc.remove_next_tick_callback(cb)
+        cb.callback()
+    assert json.loads(app._sent_props["state"])["error"] == refused
+    assert app.overrides["ks"] == 1.32e6
+
+
+def test_websocket_frames_leave_without_nagles_delay(monkeypatch):
+    """Tornado leaves Nagle's algorithm on for WebSockets: a Bokeh message's later frames then
+    wait for the browser's delayed acknowledgement (40 ms). The server turns it off on every
+    connection before Bokeh's ``open`` runs, and patches Bokeh once however often asked."""
+    from bokeh.server.views.ws import WSHandler
+
+    from railride.explore import server
+
+    calls = []
+
+    class Handler:
+        def set_nodelay(self, value):
+            calls.append(("nodelay", value))
+
+    def bokeh_open(self, *args):
+        calls.append(("open", args))
+
+    # bokeh's own open stood in for by a recorder, decorated as bokeh's is (web.authenticated)
+    monkeypatch.setattr(WSHandler, "open", functools.wraps(bokeh_open)(bokeh_open))
+    server.no_nagle()
+    server.no_nagle()
+    WSHandler.open(Handler(), "token")
+    assert calls == [("nodelay", True), ("open", ("token",))]
+
+
+def test_startup_objects_are_left_out_of_later_collections():
+    """A full collection walks every tracked object: the server's ~160,000 from start-up made
+    it a 60-100 ms pause. Frozen, they are not walked (the permanent generation counts them),
+    and what is made afterwards still is."""
+    import gc
+
+    from railride.explore import server
+
+    try:
+        frozen = server.freeze_startup_objects()
+        assert frozen == gc.get_freeze_count() > 10_000  # this process imported bokeh, pandas
+        later = [[] for _ in range(100)]
+        tracked = gc.get_objects()
+        assert len(tracked) < frozen  # the frozen ones are not among those walked
+        assert any(x is later[0] for x in tracked)
+    finally:
+        gc.unfreeze()
+
+
 def test_mode_line_labels_share_one_label_per_cluster():
     # four bogie modes within 0.2 Hz near 8 Hz, the 1st bending alone at 10.2 Hz
     f = np.array([8.0, 8.1, 8.16, 8.16, 10.18])
@@ -313,6 +405,7 @@ def test_the_page_changes_to_bokehs_repaint_are_in_place(page):
     assert js(page, "return window.__railride_patches;") == {
         "style_sheets": True,
         "css_variables": True,
+        "held_keys": True,
     }
     sheet = js(
         page,
@@ -349,6 +442,67 @@ return [roots.length, out];
 """,
     )
     assert found[0] > 10 and found[1] == []  # Bokeh's views were searched; none sets one
+
+
+def test_sliders_are_not_compositor_layers(page):
+    """noUiSlider makes each slider's bar and handle a compositor layer (``will-change:
+    transform``, ``backface-visibility: hidden``): 29 of the page's 46, all re-layerized in
+    every frame. The sliders' style sheet turns both off, on every slider of the page."""
+    styles = js(
+        page,
+        r"""
+const out = [];
+const roots = [document, ...[...document.querySelectorAll('*')].filter((e) => e.shadowRoot)
+  .map((e) => e.shadowRoot)];
+for (let i = 0; i < roots.length; i++) {
+  for (const e of roots[i].querySelectorAll('*')) {
+    if (e.shadowRoot && !roots.includes(e.shadowRoot)) { roots.push(e.shadowRoot); }
+  }
+  for (const e of roots[i].querySelectorAll('.noUi-origin, .noUi-connect, .noUi-handle')) {
+    const c = getComputedStyle(e);
+    out.push([c.willChange, c.backfaceVisibility]);
+  }
+}
+return [roots.filter((r) => r.querySelector && r.querySelector('.noUi-target')).length, out];
+""",
+    )
+    sliders, found = styles
+    assert sliders >= 10  # ks, cs, kp, cp, the modes, x, y, the PSD's speed, the speed range
+    assert len(found) >= 3 * sliders
+    assert {tuple(x) for x in found} == {("auto", "visible")}
+
+
+def test_a_held_key_is_sent_as_its_latest_value(page, vehicle, points):
+    """A held key repeats faster than the server evaluates designs: while one release is being
+    evaluated the page keeps only each slider's latest. Ten key presses in one task of the page
+    (none can be answered in between) are two evaluations, the first press and the last value,
+    and the page then shows that design (ride_sweep's)."""
+    ks0 = js(page, "return model('slider_ks').value;")
+    step = js(page, "return model('slider_ks').step;")
+    rev = state(page)["revision"]
+    waited = js(
+        page,
+        """
+const handle = view('slider_ks').slider_el.querySelector('.noUi-handle');
+const w0 = window.__railride_gate.waited;
+for (let i = 0; i < 10; i++) {
+  handle.dispatchEvent(new KeyboardEvent('keydown', {key: 'ArrowRight', bubbles: true}));
+}
+return window.__railride_gate.waited - w0;
+""",
+    )
+    assert waited == 9  # the first press went to the server, the other nine waited
+    s = wait_state(page, f"s.revision >= {rev + 2} && s.overrides.ks !== undefined")
+    page.wait_for_timeout(300)  # nothing else follows
+    s = state(page)
+    assert s["revision"] == rev + 2 and s["error"] is None
+    assert s["overrides"]["ks"] == pytest.approx(ks0 + 10 * step, rel=1e-12)
+    assert js(page, "return model('slider_ks').value;") == pytest.approx(s["overrides"]["ks"])
+    assert s["ride_view"] == "index"
+    design = with_overrides(vehicle, s["overrides"])
+    point = FloorPoint(*s["point"])
+    ref = reference(design, point, s["coherence"], s["spectrum"], definition=s["definition"])
+    assert rel_err(column(page, "ride_current_flexible", "index"), ref) < RTOL
 
 
 def test_bad_value_is_refused_and_changes_nothing(page, vehicle):

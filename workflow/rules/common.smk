@@ -1,12 +1,11 @@
 # Shared definitions: input files, library sources, target lists; the config checks.
 
 import os
-import sys
 from pathlib import Path
 
 # What the schema cannot check (NaN, min < max, sweep size, point names and modes present in
-# their files, spectrum coverage), before any job runs; the error names the config key.
-sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+# their files, spectrum coverage), before any job runs; the error names the config key. (The
+# Snakefile put workflow/scripts/ on the path and checked the schema.)
 from _config_check import ConfigError, check_config, figures_settings
 from snakemake.exceptions import WorkflowError
 
@@ -124,3 +123,30 @@ ALL_TARGETS = (
         else []
     )
 )
+
+
+def cancel_scheduler_timer():
+    """Cancel the re-evaluation timer Snakemake's job scheduler leaves pending at the end.
+
+    Snakemake 9's job-rate limiter (--max-jobs-per-timespan, default 100/1s) starts a
+    threading.Timer of 1 s after every scheduling round; the last one outlives the run, and
+    the interpreter waits for it before exiting: every run ended ~1 s after its last job
+    (measured with a one-job workflow: 2.1 -> 1.1 s; benchmarks/README.md, "The pipeline under
+    10 s"). Cancelling it only drops a re-evaluation that can no longer schedule anything.
+    Timers of other modules are left alone.
+    """
+    import threading
+
+    for t in threading.enumerate():
+        if isinstance(t, threading.Timer) and getattr(t.function, "__module__", "") == (
+            "snakemake.scheduling.job_scheduler"
+        ):
+            t.cancel()
+
+
+onsuccess:
+    cancel_scheduler_timer()
+
+
+onerror:
+    cancel_scheduler_timer()

@@ -158,15 +158,13 @@ def items_params(names):
     return p
 
 
-# The default target makes the items in two batch jobs, one process each, so that the
-# interpreter, numpy, pandas, matplotlib and the library are imported twice instead of once per
-# item (the imports were 18 of the 32 CPU-s of the per-item jobs). Balanced for two cores.
-BATCHES = {
-    "figures_psd": [
-        n for n in ITEMS if n not in SWEEP_FIGURES + ["fig16", "ride_sweeps"]
-    ],
-    "figures_speed": ["ride_sweeps", *SWEEP_FIGURES, "fig16"],
-}
+# The default target makes the items in one batch job, one process, so that the interpreter,
+# numpy, pandas, matplotlib and the library are imported once instead of once per item (the
+# imports were 18 of the 32 CPU-s of the per-item jobs). One batch, not two: the verdict chain
+# is one job of about the same CPU (rule validation), so the two jobs fill the two cores of
+# `--cores 2` together, and a second figure batch would import everything once more
+# (benchmarks/README.md, "The pipeline under 10 s").
+BATCHES = {"figures": ITEMS}
 BATCH_OF = {name: batch for batch, names in BATCHES.items() for name in names}
 
 
