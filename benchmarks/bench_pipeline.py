@@ -110,6 +110,7 @@ def _copy_tree(dst: Path, rev: str | None) -> str:
         ).stdout
         with tarfile.open(fileobj=io.BytesIO(data)) as tar:
             tar.extractall(dst, filter="data")
+        (dst / "results").mkdir(exist_ok=True)  # generated, so not in git's archive
         sha = subprocess.run(
             ["git", "rev-parse", "--short", rev],
             cwd=ROOT,
