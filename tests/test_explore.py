@@ -410,7 +410,7 @@ def test_the_page_changes_to_bokehs_repaint_are_in_place(page):
     sheet = js(
         page,
         """
-const s = new (Bokeh.require('core/dom').InlineStyleSheet)(':host { top: 1px; }');
+const s = new (Bokeh.require(['core', 'dom'].join('/')).InlineStyleSheet)(':host { top: 1px; }');
 const node = s.el.firstChild;
 s.replace(':host { top: 1px; }');
 const same = s.el.firstChild === node;

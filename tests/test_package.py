@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import builtins
+import re
 import subprocess
 import sys
 import tomllib
@@ -120,7 +121,10 @@ def test_explorer_without_its_extra_says_how_to_install_it(monkeypatch, capsys):
 def test_no_committed_file_names_a_path_outside_the_repository():
     # Oracle: the project stands alone (a path to a folder outside it exists on no user's
     # machine). The patterns are assembled so that this file does not match itself.
+    # A home-relative path (a tilde, a name, a slash) is looked for in binary files too, read
+    # as UTF-8 with the undecodable bytes dropped: a PNG's compressed stream once held one.
     patterns = ["/" + "work/", "shared" + "/"]
+    home = re.compile("~" + r"[\w.-]*/")
     listed = subprocess.run(
         ["git", "ls-files", "src", "docs", "workflow", "README.md", "tests"],
         cwd=ROOT,
@@ -138,9 +142,11 @@ def test_no_committed_file_names_a_path_outside_the_repository():
         try:
             text = path.read_text(encoding="utf-8")
         except UnicodeDecodeError:  # a binary file (docs/explorer.png)
+            hits = home.findall(path.read_bytes().decode("utf-8", errors="ignore"))
+            found += [f"{name} (binary): {h!r}" for h in hits]
             continue
         for number, line in enumerate(text.splitlines(), start=1):
-            if any(p in line for p in patterns):
+            if any(p in line for p in patterns) or home.search(line):
                 found.append(f"{name}:{number}: {line.strip()[:80]}")
     assert not found, "\n".join(found)
 

@@ -25,9 +25,9 @@ if (window.__railride_patches === undefined) {
   const patches = window.__railride_patches = {style_sheets: false, css_variables: false,
                                                 held_keys: false};
   // a module of bokeh's bundle by its id, e.g. ('core', 'dom'): bokeh's names, not files here
-  const bokeh_module = (...parts) => Bokeh.require(parts.join('/'));
+  const bokeh_module = (parts) => Bokeh.require(parts.join('/'));
   try {
-    const sheet = bokeh_module('core', 'dom').InlineStyleSheet.prototype;
+    const sheet = bokeh_module(['core', 'dom']).InlineStyleSheet.prototype;
     const update = sheet._update;
     if (typeof update === 'function') {
       sheet._update = function (css) { if (this.el.textContent !== css) { update.call(this, css); } };
@@ -35,7 +35,7 @@ if (window.__railride_patches === undefined) {
     }
   } catch (e) { /* another bokeh: its own code stays */ }
   try {
-    const visual = bokeh_module('core', 'visuals', 'visual').VisualProperties.prototype;
+    const visual = bokeh_module(['core', 'visuals', 'visual']).VisualProperties.prototype;
     if (typeof visual._get_css_value === 'function') {
       visual._get_css_value = (name) => '';
       patches.css_variables = true;
@@ -49,7 +49,7 @@ if (window.__railride_patches === undefined) {
   // as before. A release the server does not answer (a value it already shows) frees the way
   // after a second.
   try {
-    const proto = bokeh_module('models', 'widgets', 'sliders', 'abstract_slider')
+    const proto = bokeh_module(['models', 'widgets', 'sliders', 'abstract_slider'])
         .AbstractSliderView.prototype;
     const change = proto._change;
     if (typeof change === 'function') {
@@ -66,7 +66,11 @@ if (window.__railride_patches === undefined) {
       gate.answered = () => {
         gate.busy = 0;
         const next = gate.pending.entries().next();
-        if (!next.done) { gate.pending.delete(next.value[0]); send(...next.value); }
+        if (!next.done) {
+          const [view, values] = next.value;
+          gate.pending.delete(view);
+          send(view, values);
+        }
       };
       // the design sliders only (the PSD view's speed follows every move, on the server too)
       const gated = (name) => (name || '').startsWith('slider_') && name != 'slider_v_kmh';
