@@ -262,25 +262,31 @@ def freeze_layout(fig) -> None:
         fig.set_layout_engine(None)
 
 
+def freeze_layout_at_png_dpi(fig) -> None:
+    """:func:`freeze_layout` on the Agg canvas at the PNG's dpi (rcParams ``savefig.dpi``), so
+    that the PNG save reuses that renderer's text measures and mathtext (the axes move by a
+    fraction of a pixel at most against a layout at the figure's dpi)."""
+    FigureCanvasAgg(fig)
+    fig.set_dpi(matplotlib.rcParams["savefig.dpi"])
+    freeze_layout(fig)
+
+
 def draw(sm, name, frames):
     """Plot the frames of figure ``name`` and save ``{name}_png`` and ``{name}_pdf``.
 
     The layout (constrained) is computed once, before saving, and then frozen: both files get
     the same layout, and neither save lays the figure out again (savefig runs an extra
     complete draw for a figure with a layout engine; freezing saved ~25 % of the drawing).
-    The layout is made on the Agg canvas at the PNG's dpi, so that the PNG save reuses its
-    renderer and with it the text metrics and mathtext already computed (a third of the text
-    layouts fewer; the axes move by a fraction of a pixel at most).
+    The layout is made on the Agg canvas at the PNG's dpi (:func:`freeze_layout_at_png_dpi`:
+    a third of the text layouts fewer).
     """
     marks = sm.params.get("marks_kmh", None)
     png, pdf = getattr(sm.output, f"{name}_png"), getattr(sm.output, f"{name}_pdf")
     cpu = [time.process_time()]
     with matplotlib.rc_context(fname=sm.input.style):
         fig = _figure(name, frames, marks)
-        FigureCanvasAgg(fig)
-        fig.set_dpi(matplotlib.rcParams["savefig.dpi"])
         cpu.append(time.process_time())
-        freeze_layout(fig)
+        freeze_layout_at_png_dpi(fig)
         mark_reading(fig, sm)
         cpu.append(time.process_time())
         save_figure(fig, [png])

@@ -21,7 +21,7 @@ import gc
 gc.disable()
 
 from _common import save_figure, start_log, write_csv, write_text  # noqa: I001
-from _draw import freeze_layout, share_text_metrics
+from _draw import freeze_layout_at_png_dpi
 from _pages import write_validation, write_verdict
 
 import time
@@ -31,8 +31,6 @@ import numpy as np
 import pandas as pd
 
 matplotlib.use("Agg")
-
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from railride import progress
 from railride.parameters import load_points, load_vehicle
@@ -140,12 +138,8 @@ with matplotlib.rc_context(fname=sm.input.style):
     labels = pd.read_csv(sm.input.claim_labels, keep_default_na=False)
     short = dict(zip(labels["id"], labels["label"]))
     fig = PS.readings_scan(matrix, short)
-    # one layout for both files, not one per save, made on the PNG's canvas and dpi so that
-    # the PNG reuses its text measures (the 68 row labels: ~0.2 s), as _draw.draw does
-    share_text_metrics()
-    FigureCanvasAgg(fig)
-    fig.set_dpi(matplotlib.rcParams["savefig.dpi"])
-    freeze_layout(fig)
+    # one layout for both files, on the PNG's canvas and dpi (the 68 row labels measured once)
+    freeze_layout_at_png_dpi(fig)
     save_figure(fig, [sm.output.png, sm.output.pdf])
 t1 = time.process_time()
 write_validation(sm, log, scan, default, section, headline)
